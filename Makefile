@@ -1,0 +1,86 @@
+# PROLoop build.
+#
+# Pack protocol (run by pack_install/1): all, check, install.
+# User targets: demo, test, bench, examples, clean.
+#
+# SWIPL, SWIARCH, PACKSODIR and SOEXT come from the environment when the
+# pack is built by SWI-Prolog; the defaults suit a checkout.
+
+SHELL     := /bin/bash
+SWIPL     ?= swipl
+SWIARCH   ?= $(shell $(SWIPL) -q -g "current_prolog_flag(arch,A),write(A)" -t halt 2>/dev/null)
+PACKSODIR ?= lib/$(SWIARCH)
+SOEXT     ?= so
+CARGO     ?= cargo
+CARGO_TARGET_DIR ?= target
+export CARGO_TARGET_DIR
+
+NATIVE    := $(PACKSODIR)/proloop_native.$(SOEXT)
+BUILT     := $(CARGO_TARGET_DIR)/release/libproloop_native.$(SOEXT)
+PLRUN     := $(SWIPL) -p library=prolog
+TESTS     := $(sort $(wildcard test/test_*.pl))
+BENCHES   := $(sort $(wildcard bench/*.pl))
+
+.PHONY: all check install deps native demo test test-cargo test-prolog \
+        test-pack bench examples clean
+
+all: native
+
+native:
+	$(CARGO) build --release --locked -p proloop-swipl
+	mkdir -p $(PACKSODIR)
+	cp $(BUILT) $(NATIVE)
+
+check:
+	$(PLRUN) -g "use_module(library(proloop/kinematics))" -t halt
+
+install:
+
+# Installs what a fresh Debian machine lacks.
+deps:
+	@sh .ci/install-deps
+
+demo: deps all
+	$(PLRUN) examples/kinematics_tour.pl
+
+# Each stage appends "N passed, N failed" to out/test/summary; the last
+# line sums them.
+test: deps all
+	@rm -rf out/test && mkdir -p out/test
+	@status=0; \
+	$(MAKE) --no-print-directory test-cargo || status=1; \
+	$(MAKE) --no-print-directory test-prolog || status=1; \
+	$(MAKE) --no-print-directory test-pack || status=1; \
+	sh .ci/sum-results out/test/summary || status=1; \
+	exit $$status
+
+test-cargo:
+	@set -o pipefail; \
+	$(CARGO) test --release --locked --workspace 2>&1 | tee out/test/cargo.log; \
+	status=$$?; \
+	sed -n 's/^test result: [a-zA-Z]*\. \([0-9]*\) passed; \([0-9]*\) failed.*/\1 passed, \2 failed/p' \
+	    out/test/cargo.log >> out/test/summary; \
+	[ $$status -eq 0 ] || echo "0 passed, 1 failed" >> out/test/summary; \
+	exit $$status
+
+test-prolog:
+	@$(PLRUN) test/run.pl -- $(TESTS) > out/test/plunit.log; \
+	status=$$?; cat out/test/plunit.log; \
+	sed -n 's/^plunit: \([0-9]*\) passed, \([0-9]*\) failed.*/\1 passed, \2 failed/p' \
+	    out/test/plunit.log >> out/test/summary; \
+	grep -q '^plunit:' out/test/plunit.log || echo "0 passed, 1 failed" >> out/test/summary; \
+	exit $$status
+
+test-pack:
+	@sh test/pack_install.sh >> out/test/summary
+
+bench: deps all
+	@mkdir -p out/bench
+	@for b in $(BENCHES); do echo "== $$b"; $(SWIPL) -O -p library=prolog $$b || exit 1; done
+
+examples: deps all
+	@for e in examples/*.pl; do echo "== $$e"; $(PLRUN) $$e || exit 1; done
+
+clean:
+	rm -rf lib out
+	$(CARGO) clean

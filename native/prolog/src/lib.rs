@@ -1,0 +1,16 @@
+//! The SWI-Prolog foreign library `proloop_native`.
+//!
+//! It holds no logic of its own: each predicate reads its arguments into
+//! `proloop-core` types, calls the core, and writes the answer back, turning
+//! bad input into ISO error terms. Prolog loads it through
+//! `library(proloop/native)`, which registers the predicates in module
+//! `proloop_native`.
+
+mod kinematics;
+mod terms;
+
+/// Entry point called by SWI-Prolog when the library is loaded.
+#[no_mangle]
+pub extern "C" fn install() {
+    kinematics::register();
+}
