@@ -64,7 +64,7 @@ test-cargo:
 	exit $$status
 
 test-prolog:
-	@$(PLRUN) test/run.pl -- $(TESTS) > out/test/plunit.log; \
+	@timeout 1500 $(PLRUN) test/run.pl -- $(TESTS) > out/test/plunit.log; \
 	status=$$?; cat out/test/plunit.log; \
 	sed -n 's/^plunit: \([0-9]*\) passed, \([0-9]*\) failed.*/\1 passed, \2 failed/p' \
 	    out/test/plunit.log >> out/test/summary; \

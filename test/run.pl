@@ -35,10 +35,24 @@ main(Files) :-
     ;   halt(1)
     ).
 
+%   A test file that loads with errors or warnings (a syntax error, a
+%   directive that failed) counts as a failure: its tests may be missing.
 load_test_file(File, Loaded) :-
-    catch(( load_files(File, [if(not_loaded)]), Loaded = true ),
-          Error,
-          ( print_message(error, Error), Loaded = error(File) )).
+    flag(proloop_load_problems, _, 0),
+    catch(load_files(File, [if(not_loaded)]), Error,
+          ( print_message(error, Error), flag(proloop_load_problems, N, N+1) )),
+    flag(proloop_load_problems, Problems, 0),
+    (   Problems =:= 0
+    ->  Loaded = true
+    ;   Loaded = error(File)
+    ).
+
+:- multifile user:message_hook/3.
+user:message_hook(_, Kind, _) :-
+    (   Kind == error ; Kind == warning ),
+    prolog_load_context(file, _),
+    flag(proloop_load_problems, N, N+1),
+    fail.
 
 summary_line(Passed, Failed, 0) :-
     !,

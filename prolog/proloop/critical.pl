@@ -1,0 +1,383 @@
+:- module(proloop_critical,
+          [ critical_section/2,         % +Name, +Options
+            current_critical_section/2, % ?Name, ?Options
+            enter/1,                    % +Name
+            enter/2,                    % +Name, +Timeout
+            leave/1,                    % +Name
+            with_critical_section/2,    % +Sections, :Goal
+            with_critical_section/3,    % +Sections, :Goal, +Options
+            critical_queue/3            % +Name, -Holder, -Waiting
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(option)).
+
+/** <module> Critical sections for robots that share a workspace
+
+Robots whose operational spaces overlap share a critical section: a named
+resource that one robot at a time may hold while it moves in the shared
+space.  Each section keeps a first-come, first-served list of requests
+(the book's L_ΩK), served in order: a robot that leaves a section hands it
+straight to the oldest request, so no later request can overtake.
+
+The holder of a section is a thread; a thread may enter a section it holds
+again (the entries nest and must be left as often).  with_critical_section/2
+acquires several sections in one global order (the standard order of their
+names), which makes programs that only use it free of deadlock, and releases
+them however its goal ends: success, failure, exception or cancellation of
+the thread.  Programs that nest enter/1 calls by hand can still build a
+cycle of waiters; the request that would close the cycle raises
+proloop_deadlock(Cycle) instead of waiting forever.
+
+Every blocking call has a timeout form and raises `time_limit_exceeded`
+when it runs out.  The flag `proloop_timeout` (`infinite` or seconds) is
+the timeout of the forms without one.
+*/
+
+:- meta_predicate
+    with_critical_section(+, 0),
+    with_critical_section(+, 0, +).
+
+:- create_prolog_flag(proloop_timeout, infinite, [type(term), keep(true)]).
+
+% section_(Name, Options): a declared section.
+% holder_(Name, Thread, Depth): Thread holds Name, entered Depth times.
+% request_(Name, Seq, Thread, Queue): Thread waits for Name; Queue receives
+% the grant.  Requests are asserted in order of Seq, so the first clause of
+% a section is the oldest request.
+:- dynamic
+    section_/2,
+    holder_/3,
+    request_/4.
+
+%!  critical_section(+Name, +Options) is det.
+%
+%   Declares the critical section Name (an atom).  Options may give
+%   region(box(X1,Y1,Z1,X2,Y2,Z2)), the shared space in cell coordinates
+%   (mm), for documentation and for tools that check motions against it.
+%   Declaring the same section again with the same options does nothing,
+%   so a file that declares sections can be reloaded.
+%
+%   @error permission_error(modify, critical_section, Name) if Name is
+%   declared with other options
+%   @error domain_error(critical_section_option, O) for an unknown option
+
+critical_section(Name, Options) :-
+    must_be(atom, Name),
+    must_be(list, Options),
+    maplist(check_section_option, Options),
+    with_mutex(proloop_critical, declare_section(Name, Options)).
+
+check_section_option(Option) :-
+    var(Option),
+    !,
+    instantiation_error(Option).
+check_section_option(region(Box)) :-
+    !,
+    must_be(compound, Box),
+    (   Box = box(X1, Y1, Z1, X2, Y2, Z2)
+    ->  maplist(must_be(number), [X1, Y1, Z1, X2, Y2, Z2])
+    ;   domain_error(region, Box)
+    ).
+check_section_option(Option) :-
+    domain_error(critical_section_option, Option).
+
+declare_section(Name, Options) :-
+    (   section_(Name, Existing)
+    ->  (   Existing == Options
+        ->  true
+        ;   permission_error(modify, critical_section, Name)
+        )
+    ;   assertz(section_(Name, Options))
+    ).
+
+%!  current_critical_section(?Name, ?Options) is nondet.
+%
+%   True when Name is a declared section with Options.
+
+current_critical_section(Name, Options) :-
+    section_(Name, Options).
+
+%!  enter(+Name) is det.
+%
+%   Enters the critical section Name, waiting for it first-come,
+%   first-served while another thread holds it.  Waits at most the time
+%   given by the flag `proloop_timeout`.
+%
+%   @error existence_error(critical_section, Name) if Name is not declared
+%   @error time_limit_exceeded if the flag's timeout runs out
+%   @error proloop_deadlock(Cycle) if waiting would close a cycle of
+%   waiters; Cycle is a list of waits(Thread, Section, Holder)
+
+enter(Name) :-
+    current_prolog_flag(proloop_timeout, Timeout),
+    enter(Name, Timeout).
+
+%!  enter(+Name, +Timeout) is det.
+%
+%   As enter/1, waiting at most Timeout seconds (a number, or `infinite`).
+%
+%   @error time_limit_exceeded if Timeout runs out first
+
+enter(Name, Timeout) :-
+    must_be(atom, Name),
+    check_timeout(Timeout),
+    known_section(Name),
+    (   acquire(Name, Timeout)
+    ->  true
+    ;   throw(time_limit_exceeded)
+    ).
+
+check_timeout(Timeout) :-
+    (   Timeout == infinite
+    ->  true
+    ;   must_be(number, Timeout),
+        Timeout >= 0
+    ->  true
+    ;   type_error(timeout, Timeout)
+    ).
+
+known_section(Name) :-
+    (   section_(Name, _)
+    ->  true
+    ;   existence_error(critical_section, Name)
+    ).
+
+%   acquire(+Name, +Timeout) is semidet: fails if Timeout ran out.
+
+acquire(Name, Timeout) :-
+    thread_self(Me),
+    with_mutex(proloop_critical, request(Name, Me, Outcome)),
+    acquired(Outcome, Name, Me, Timeout).
+
+acquired(entered, _, _, _).
+acquired(wait(Seq, Queue), Name, Me, Timeout) :-
+    await_grant(Name, Me, Seq, Queue, Timeout).
+acquired(deadlock(Cycle), _, _, _) :-
+    throw(proloop_deadlock(Cycle)).
+
+request(Name, Me, Outcome) :-
+    (   retract(holder_(Name, Me, Depth))
+    ->  Depth1 is Depth + 1,
+        assertz(holder_(Name, Me, Depth1)),
+        Outcome = entered
+    ;   holder_(Name, Holder, _)
+    ->  request_held(Name, Holder, Me, Outcome)
+    ;   assertz(holder_(Name, Me, 1)),
+        Outcome = entered
+    ).
+
+request_held(Name, Holder, Me, Outcome) :-
+    (   \+ alive(Holder)
+    ->  print_message(warning, proloop_critical(holder_died(Name, Holder))),
+        retractall(holder_(Name, Holder, _)),
+        hand_over(Name),
+        request(Name, Me, Outcome)
+    ;   wait_cycle(Holder, Me, [waits(Me, Name, Holder)], Cycle)
+    ->  Outcome = deadlock(Cycle)
+    ;   flag(proloop_critical_request, Seq, Seq + 1),
+        message_queue_create(Queue),
+        assertz(request_(Name, Seq, Me, Queue)),
+        Outcome = wait(Seq, Queue)
+    ).
+
+alive(Thread) :-
+    catch(thread_property(Thread, status(running)), _, fail).
+
+%   wait_cycle(+Thread, +Me, +Path, -Cycle): following what Thread waits
+%   for, and who holds that, leads back to Me.  Each thread waits for at
+%   most one section, so the walk is a chain; Path guards against a cycle
+%   that does not pass through Me.
+
+wait_cycle(Thread, Me, Path, Cycle) :-
+    request_(Section, _, Thread, _),
+    holder_(Section, Holder, _),
+    Step = waits(Thread, Section, Holder),
+    (   Holder == Me
+    ->  append(Path, [Step], Cycle)
+    ;   memberchk(waits(Holder, _, _), Path)
+    ->  fail
+    ;   append(Path, [Step], Path1),
+        wait_cycle(Holder, Me, Path1, Cycle)
+    ).
+
+%   await_grant(+Name, +Me, +Seq, +Queue, +Timeout) is semidet.
+%
+%   Waits for the grant of request Seq.  Whatever ends the wait, the
+%   cleanup settles the request under the lock: a request still queued is
+%   withdrawn; a grant that arrived while the waiter was being cancelled is
+%   passed on, so that a section is never lost.
+
+await_grant(Name, Me, Seq, Queue, Timeout) :-
+    wait_options(Timeout, Options),
+    setup_call_catcher_cleanup(
+        true,
+        ignore(thread_get_message(Queue, granted, Options)),
+        Catcher,
+        with_mutex(proloop_critical, settle_request(Catcher, Name, Me, Seq, Queue))),
+    holder_(Name, Me, _).
+
+wait_options(infinite, []) :- !.
+wait_options(Timeout, [timeout(Timeout)]).
+
+settle_request(Catcher, Name, Me, Seq, Queue) :-
+    message_queue_destroy(Queue),
+    (   retract(request_(Name, Seq, Me, Queue))
+    ->  true
+    ;   Catcher == exit
+    ->  true
+    ;   release(Name, Me)
+    ).
+
+%!  leave(+Name) is det.
+%
+%   Leaves the critical section Name.  When the last entry of the holder
+%   is left, the section goes to the oldest waiting request.
+%
+%   @error permission_error(leave, critical_section, Name) if the calling
+%   thread does not hold Name
+
+leave(Name) :-
+    must_be(atom, Name),
+    known_section(Name),
+    thread_self(Me),
+    with_mutex(proloop_critical, release(Name, Me)).
+
+release(Name, Me) :-
+    (   retract(holder_(Name, Me, Depth))
+    ->  (   Depth > 1
+        ->  Depth1 is Depth - 1,
+            assertz(holder_(Name, Me, Depth1))
+        ;   hand_over(Name)
+        )
+    ;   permission_error(leave, critical_section, Name)
+    ).
+
+hand_over(Name) :-
+    (   request_(Name, Seq, Thread, Queue)
+    ->  retract(request_(Name, Seq, Thread, Queue)),
+        assertz(holder_(Name, Thread, 1)),
+        thread_send_message(Queue, granted)
+    ;   true
+    ).
+
+%!  with_critical_section(+Sections, :Goal) is semidet.
+%
+%   Runs Goal once holding the critical section Sections, or every
+%   section of the list Sections.  The sections are acquired in the
+%   standard order of their names, so that two calls never wait for each
+%   other in a cycle, and released in reverse order when Goal succeeds,
+%   fails or raises, and when the thread is cancelled.  Waits as enter/1.
+
+with_critical_section(Sections, Goal) :-
+    current_prolog_flag(proloop_timeout, Timeout),
+    with_critical_section(Sections, Goal, [timeout(Timeout)]).
+
+%!  with_critical_section(+Sections, :Goal, +Options) is semidet.
+%
+%   As with_critical_section/2.  Option timeout(Seconds) limits the time
+%   spent waiting for all the sections together; when it runs out the
+%   sections already acquired are released and `time_limit_exceeded` is
+%   raised.
+
+with_critical_section(Sections, Goal, Options) :-
+    section_list(Sections, Names),
+    maplist(known_section, Names),
+    option(timeout(Timeout), Options, infinite),
+    check_timeout(Timeout),
+    deadline(Timeout, Deadline),
+    thread_self(Me),
+    maplist(held_depth(Me), Names, Depths),
+    setup_call_cleanup(
+        true,
+        ( acquire_all(Names, Deadline),
+          once(Goal)
+        ),
+        restore_depths(Names, Depths, Me)).
+
+section_list(Sections, Names) :-
+    (   is_list(Sections)
+    ->  maplist(must_be(atom), Sections),
+        sort(Sections, Names)
+    ;   must_be(atom, Sections),
+        Names = [Sections]
+    ).
+
+deadline(infinite, infinite) :- !.
+deadline(Timeout, Deadline) :-
+    get_time(Now),
+    Deadline is Now + Timeout.
+
+acquire_all([], _).
+acquire_all([Name|Names], Deadline) :-
+    remaining(Deadline, Timeout),
+    (   acquire(Name, Timeout)
+    ->  acquire_all(Names, Deadline)
+    ;   throw(time_limit_exceeded)
+    ).
+
+remaining(infinite, infinite) :- !.
+remaining(Deadline, Timeout) :-
+    get_time(Now),
+    Timeout is max(0, Deadline - Now).
+
+%   The depths a thread held before are the record of what to give back:
+%   unlike a list built while acquiring, they stay right wherever a signal
+%   interrupts the acquisition.
+
+held_depth(Me, Name, Depth) :-
+    (   holder_(Name, Me, Depth0)
+    ->  Depth = Depth0
+    ;   Depth = 0
+    ).
+
+restore_depths(Names, Depths, Me) :-
+    reverse(Names, RevNames),
+    reverse(Depths, RevDepths),
+    maplist(restore_depth(Me), RevNames, RevDepths).
+
+restore_depth(Me, Name, Depth) :-
+    with_mutex(proloop_critical, release_to(Name, Me, Depth)).
+
+release_to(Name, Me, Depth) :-
+    (   holder_(Name, Me, Current),
+        Current > Depth
+    ->  release(Name, Me),
+        release_to(Name, Me, Depth)
+    ;   true
+    ).
+
+%!  critical_queue(+Name, -Holder, -Waiting) is det.
+%
+%   Holder is the thread holding the section Name, or `none`; Waiting is
+%   the list of threads whose requests wait for it, oldest first.
+
+critical_queue(Name, Holder, Waiting) :-
+    must_be(atom, Name),
+    known_section(Name),
+    with_mutex(proloop_critical,
+               ( (   holder_(Name, Holder0, _)
+                 ->  Holder = Holder0
+                 ;   Holder = none
+                 ),
+                 findall(T, request_(Name, _, T, _), Waiting)
+               )).
+
+
+		 /*******************************
+		 *            MESSAGES          *
+		 *******************************/
+
+:- multifile prolog:message//1.
+
+prolog:message(proloop_deadlock(Cycle)) -->
+    [ 'Deadlock between critical sections: '-[] ],
+    cycle_steps(Cycle).
+prolog:message(proloop_critical(holder_died(Name, Thread))) -->
+    [ 'Critical section ~q: holder ~q ended without leaving it; passed on'-[Name, Thread] ].
+
+cycle_steps([]) --> [].
+cycle_steps([waits(Thread, Section, Holder)|Steps]) -->
+    [ nl, '    ~q waits for ~q, held by ~q'-[Thread, Section, Holder] ],
+    cycle_steps(Steps).
