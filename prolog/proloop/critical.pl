@@ -12,6 +12,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(option)).
+:- use_module(deadline).
 
 /** <module> Critical sections for robots that share a workspace
 
@@ -38,8 +39,6 @@ the timeout of the forms without one.
 :- meta_predicate
     with_critical_section(+, 0),
     with_critical_section(+, 0, +).
-
-:- create_prolog_flag(proloop_timeout, infinite, [type(term), keep(true)]).
 
 % section_(Name, Options): a declared section.
 % holder_(Name, Thread, Depth): Thread holds Name, entered Depth times.
@@ -111,7 +110,7 @@ current_critical_section(Name, Options) :-
 %   waiters; Cycle is a list of waits(Thread, Section, Holder)
 
 enter(Name) :-
-    current_prolog_flag(proloop_timeout, Timeout),
+    default_timeout(Timeout),
     enter(Name, Timeout).
 
 %!  enter(+Name, +Timeout) is det.
@@ -122,20 +121,11 @@ enter(Name) :-
 
 enter(Name, Timeout) :-
     must_be(atom, Name),
-    check_timeout(Timeout),
+    must_be_timeout(Timeout),
     known_section(Name),
     (   acquire(Name, Timeout)
     ->  true
     ;   throw(time_limit_exceeded)
-    ).
-
-check_timeout(Timeout) :-
-    (   Timeout == infinite
-    ->  true
-    ;   must_be(number, Timeout),
-        Timeout >= 0
-    ->  true
-    ;   type_error(timeout, Timeout)
     ).
 
 known_section(Name) :-
@@ -210,16 +200,14 @@ wait_cycle(Thread, Me, Path, Cycle) :-
 %   passed on, so that a section is never lost.
 
 await_grant(Name, Me, Seq, Queue, Timeout) :-
-    wait_options(Timeout, Options),
+    deadline(Timeout, Deadline),
+    deadline_wait_options(Deadline, Options),
     setup_call_catcher_cleanup(
         true,
         ignore(thread_get_message(Queue, granted, Options)),
         Catcher,
         with_mutex(proloop_critical, settle_request(Catcher, Name, Me, Seq, Queue))),
     holder_(Name, Me, _).
-
-wait_options(infinite, []) :- !.
-wait_options(Timeout, [timeout(Timeout)]).
 
 settle_request(Catcher, Name, Me, Seq, Queue) :-
     message_queue_destroy(Queue),
@@ -271,7 +259,7 @@ hand_over(Name) :-
 %   fails or raises, and when the thread is cancelled.  Waits as enter/1.
 
 with_critical_section(Sections, Goal) :-
-    current_prolog_flag(proloop_timeout, Timeout),
+    default_timeout(Timeout),
     with_critical_section(Sections, Goal, [timeout(Timeout)]).
 
 %!  with_critical_section(+Sections, :Goal, +Options) is semidet.
@@ -285,7 +273,6 @@ with_critical_section(Sections, Goal, Options) :-
     section_list(Sections, Names),
     maplist(known_section, Names),
     option(timeout(Timeout), Options, infinite),
-    check_timeout(Timeout),
     deadline(Timeout, Deadline),
     thread_self(Me),
     maplist(held_depth(Me), Names, Depths),
@@ -304,11 +291,6 @@ section_list(Sections, Names) :-
         Names = [Sections]
     ).
 
-deadline(infinite, infinite) :- !.
-deadline(Timeout, Deadline) :-
-    get_time(Now),
-    Deadline is Now + Timeout.
-
 acquire_all([], _).
 acquire_all([Name|Names], Deadline) :-
     remaining(Deadline, Timeout),
@@ -316,11 +298,6 @@ acquire_all([Name|Names], Deadline) :-
     ->  acquire_all(Names, Deadline)
     ;   throw(time_limit_exceeded)
     ).
-
-remaining(infinite, infinite) :- !.
-remaining(Deadline, Timeout) :-
-    get_time(Now),
-    Timeout is max(0, Deadline - Now).
 
 %   The depths a thread held before are the record of what to give back:
 %   unlike a list built while acquiring, they stay right wherever a signal

@@ -1,0 +1,259 @@
+/*  Benchmark of PROLoop message passing: SEQ sends against plain calls,
+    instance variables, and the class-depth and class-width variation.
+
+    make bench        or        swipl -O -p library=prolog bench/messages.pl
+
+    Every figure is the best of several runs of a failure-driven loop, in
+    nanoseconds per operation, loop included; the empty loop is measured
+    too, so the table also gives the cost net of the loop.  The sends are
+    compiled as in any PROLoop program: the benchmark generates a program
+    module with the classes and the loops and loads it like a file.
+    Prints tables and writes out/bench/messages.txt and
+    out/bench/messages.svg.
+*/
+
+:- use_module(library(proloop)).
+:- use_module(library(apply)).
+:- use_module(library(lists)).
+:- use_module(library(filesex)).
+:- use_module(library(readutil)).
+
+:- initialization(main, main).
+
+iterations(300000).
+repetitions(7).
+depths([1, 2, 4, 8, 16, 24, 32]).
+widths([1, 2, 4, 8, 16, 32, 64, 128]).
+
+main :-
+    depths(Depths),
+    widths(Widths),
+    program_text(Depths, Widths, Text),
+    setup_call_cleanup(open_string(Text, Stream),
+                       load_files(bench_program, [stream(Stream), silent(true)]),
+                       close(Stream)),
+    iterations(N),
+    repetitions(R),
+    format("PROLoop messages: ~D iterations per run, best of ~d runs~n~n", [N, R]),
+    maplist(depth_case, Depths, DepthCases),
+    maplist(width_case, Widths, WidthCases),
+    warm_up(DepthCases),
+    warm_up(WidthCases),
+    maplist(measure, [ case(loop, 'empty loop', loop_empty),
+                       case(plain, 'plain predicate call', loop_plain),
+                       case(seq, 'SEQ send, compiled', loop_send),
+                       case(run_time, 'SEQ send, run-time message', loop_send_run_time),
+                       case(list, 'SEQ send of a 2-message list', loop_send_list),
+                       case(get_msg, 'get_val/2 message', loop_get_message),
+                       case(set_msg, 'set_val/2 message', loop_set_message),
+                       case(get_body, 'get_val/2 in a method body', loop_get_body),
+                       case(set_body, 'set_val/2 in a method body', loop_set_body),
+                       case(create, 'create + destroy an instance', loop_create)
+                     ], Basics),
+    maplist(measure, DepthCases, DepthResults),
+    maplist(measure, WidthCases, WidthResults),
+    with_output_to(string(Report), report(Basics, DepthResults, WidthResults)),
+    write(Report),
+    make_directory_path('out/bench'),
+    setup_call_cleanup(open('out/bench/messages.txt', write, Out),
+                       write(Out, Report),
+                       close(Out)),
+    svg_chart('out/bench/messages.svg', Basics, DepthResults, WidthResults),
+    format("~nWrote out/bench/messages.txt and out/bench/messages.svg~n").
+
+depth_case(Depth, case(depth(Depth), Label, Loop)) :-
+    format(atom(Label), 'depth ~d', [Depth]),
+    format(atom(Loop), 'loop_depth_~d', [Depth]).
+
+width_case(Width, case(width(Width), Label, Loop)) :-
+    format(atom(Label), 'width ~d', [Width]),
+    format(atom(Loop), 'loop_width_~d', [Width]).
+
+%   The generated program: a chain of classes bd_1 .. bd_32 whose
+%   method ping/0 is defined in bd_1 only, so an instance of bd_D finds it
+%   D-1 levels up; for every width W, W sibling classes under bw_W that
+%   all define ping/0, with one instance each; one loop per figure.
+
+program_text(Depths, Widths, Text) :-
+    max_list(Depths, MaxDepth),
+    with_output_to(string(Text),
+                   ( program_header,
+                     depth_classes(MaxDepth),
+                     forall(member(D, Depths), depth_loop(D)),
+                     forall(member(W, Widths), width_classes(W))
+                   )).
+
+program_header :-
+    format(":- module(bench_program, []).~n"),
+    format(":- use_module(library(proloop)).~n~n"),
+    format("class(bench_counter, object, [value = 0]).~n"),
+    format("method(ping).~n"),
+    format("method(get_loop(N)) :- ( between(1, N, _), get_val(value, _), fail ; true ).~n"),
+    format("method(set_loop(N)) :- ( between(1, N, _), set_val(value, 1), fail ; true ).~n"),
+    format(":- bench_counter :: create(bench_1, none).~n~n"),
+    format("plain_ping(_).~n"),
+    format("loop_empty(N) :- ( between(1, N, _), fail ; true ).~n"),
+    format("loop_plain(N) :- ( between(1, N, _), plain_ping(bench_1), fail ; true ).~n"),
+    format("loop_send(N) :- ( between(1, N, _), bench_1 :: ping, fail ; true ).~n"),
+    format("loop_send_run_time(N) :- M = ping, ( between(1, N, _), bench_1 :: M, fail ; true ).~n"),
+    format("loop_send_list(N) :- ( between(1, N, _), bench_1 :: [ping, ping], fail ; true ).~n"),
+    format("loop_get_message(N) :- ( between(1, N, _), bench_1 :: get_val(value, _), fail ; true ).~n"),
+    format("loop_set_message(N) :- ( between(1, N, _), bench_1 :: set_val(value, 1), fail ; true ).~n"),
+    format("loop_get_body(N) :- bench_1 :: get_loop(N).~n"),
+    format("loop_set_body(N) :- bench_1 :: set_loop(N).~n"),
+    format("loop_create(N) :- ( between(1, N, _), bench_counter :: create(I, none), I :: destroy, fail ; true ).~n~n").
+
+depth_classes(MaxDepth) :-
+    format("class(bd_1, object, [v1 = 1]).~nmethod(ping).~n"),
+    forall(between(2, MaxDepth, D),
+           ( Father is D - 1,
+             format("class(bd_~d, bd_~d, [v~d = ~d]).~n", [D, Father, D, D]),
+             format("method(other_~d).~n", [D])
+           )).
+
+depth_loop(D) :-
+    format(":- bd_~d :: create(bd_inst_~d, none).~n", [D, D]),
+    format("loop_depth_~d(N) :- ( between(1, N, _), bd_inst_~d :: ping, fail ; true ).~n",
+           [D, D]).
+
+width_classes(W) :-
+    format("class(bw_~d, object, []).~n", [W]),
+    forall(between(1, W, I),
+           ( format("class(bw_~d_~d, bw_~d, [v = ~d]).~n", [W, I, W, I]),
+             format("method(ping).~n"),
+             format(":- bw_~d_~d :: create(bw_inst_~d_~d, none).~n", [W, I, W, I])
+           )),
+    format("loop_width_~d(N) :- ( between(1, N, _), bw_inst_~d_~d :: ping, fail ; true ).~n",
+           [W, W, W]).
+
+% The first sends to a dispatch predicate build its clause index; that
+% belongs to loading the program, not to the figures.
+warm_up(Cases) :-
+    forall(member(case(_, _, Loop), Cases),
+           call(bench_program:Loop, 1000)).
+
+measure(case(Key, Label, Loop), result(Key, Label, Nanoseconds)) :-
+    iterations(N0),
+    (   Key == create
+    ->  N is N0 // 20
+    ;   N = N0
+    ),
+    repetitions(Runs),
+    numlist(1, Runs, Rs),
+    maplist(run_once(bench_program:Loop, N), Rs, Times),
+    min_list(Times, Best),
+    Nanoseconds is Best * 1.0e9 / N.
+
+run_once(Loop, N, _, Seconds) :-
+    garbage_collect,
+    statistics(cputime, T0),
+    call(Loop, N),
+    statistics(cputime, T1),
+    Seconds is T1 - T0.
+
+result_ns(Results, Key, Ns) :-
+    memberchk(result(Key, _, Ns), Results).
+
+report(Basics, DepthResults, WidthResults) :-
+    result_ns(Basics, loop, Loop),
+    result_ns(Basics, plain, Plain),
+    result_ns(Basics, seq, Seq),
+    format("~w~t~44|~t~w~56|~t~w~68|~t~w~80|~n",
+           ['operation', 'ns/op', 'net ns/op', 'x plain']),
+    format("~`-t~80|~n"),
+    forall(member(result(_, Label, Ns), Basics),
+           ( Net is Ns - Loop,
+             Ratio is Ns / Plain,
+             format("~w~t~44|~t~1f~56|~t~1f~68|~t~2f~80|~n", [Label, Ns, Net, Ratio])
+           )),
+    GrossRatio is Seq / Plain,
+    NetRatio is (Seq - Loop) / max(Plain - Loop, 1.0e-9),
+    format("~nSEQ send / plain call: ~2fx with the loop, ~2fx net of it (target: <= 2x)~n",
+           [GrossRatio, NetRatio]),
+    variation_table('class depth (method defined at the root)', 'depth', DepthResults),
+    variation_table('class width (sibling classes, one instance each)', 'width', WidthResults).
+
+variation_table(Title, Column, Results) :-
+    Results = [result(_, _, First)|_],
+    last(Results, result(_, LastLabel, Last)),
+    format("~n~w~n", [Title]),
+    format("~w~t~12|~t~w~26|~t~w~40|~n", [Column, 'ns/send', 'x first']),
+    format("~`-t~40|~n"),
+    forall(member(result(Key, _, Ns), Results),
+           ( arg(1, Key, X),
+             Ratio is Ns / First,
+             format("~d~t~12|~t~1f~26|~t~3f~40|~n", [X, Ns, Ratio])
+           )),
+    Change is (Last - First) / First * 100,
+    format("~w against the first: ~1f% (target: within 10%)~n", [LastLabel, Change]).
+
+
+                 /*******************************
+                 *              SVG             *
+                 *******************************/
+
+svg_chart(File, Basics, DepthResults, WidthResults) :-
+    result_ns(Basics, plain, Plain),
+    findall(Ns, ( member(result(_, _, Ns), DepthResults)
+                ; member(result(_, _, Ns), WidthResults)
+                ), All),
+    max_list([Plain|All], Max0),
+    Max is Max0 * 1.25,
+    setup_call_cleanup(
+        open(File, write, Out),
+        ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="760" height="340" font-family="sans-serif" font-size="12">~n', []),
+          format(Out, '<rect width="760" height="340" fill="white"/>~n', []),
+          format(Out, '<text x="380" y="20" text-anchor="middle" font-size="14">PROLoop SEQ send: ns per send against class depth and class width</text>~n', []),
+          panel(Out, 40, 'class depth', DepthResults, Plain, Max),
+          panel(Out, 410, 'class width', WidthResults, Plain, Max),
+          format(Out, '</svg>~n', [])
+        ),
+        close(Out)).
+
+% One panel: x is the position of the figure in the series (depths and
+% widths grow geometrically), y is ns per send from 0 to Max; the dashed
+% line is the plain call, the dotted one twice that.
+panel(Out, Left, Title, Results, Plain, Max) :-
+    Top = 50, Width = 310, Height = 230,
+    Bottom is Top + Height,
+    Right is Left + Width,
+    length(Results, Count),
+    format(Out, '<text x="~d" y="~d" text-anchor="middle">~w</text>~n',
+           [Left + Width // 2, Bottom + 40, Title]),
+    format(Out, '<line x1="~d" y1="~d" x2="~d" y2="~d" stroke="black"/>~n',
+           [Left, Bottom, Right, Bottom]),
+    format(Out, '<line x1="~d" y1="~d" x2="~d" y2="~d" stroke="black"/>~n',
+           [Left, Top, Left, Bottom]),
+    forall(member(Tick, [0, 0.25, 0.5, 0.75, 1.0]),
+           ( Y is Bottom - Tick * Height,
+             V is Tick * Max,
+             format(Out, '<text x="~d" y="~1f" text-anchor="end" font-size="10">~0f</text>~n',
+                    [Left - 4, Y + 3, V])
+           )),
+    format(Out, '<text x="~d" y="~d" font-size="10">ns</text>~n', [Left - 30, Top - 8]),
+    guide(Out, Left, Right, Bottom, Height, Max, Plain, '6,4', 'plain call'),
+    Twice is 2 * Plain,
+    guide(Out, Left, Right, Bottom, Height, Max, Twice, '2,3', '2 x plain call'),
+    findall(X-Y-Label,
+            ( nth0(I, Results, result(Key, _, Ns)),
+              arg(1, Key, Label),
+              X is Left + 20 + I * (Width - 40) / max(Count - 1, 1),
+              Y is Bottom - Ns / Max * Height
+            ),
+            Points),
+    findall(S, ( member(X-Y-_, Points), format(atom(S), '~1f,~1f', [X, Y]) ), Coords),
+    atomic_list_concat(Coords, ' ', Polyline),
+    format(Out, '<polyline points="~w" fill="none" stroke="#1f77b4" stroke-width="2"/>~n',
+           [Polyline]),
+    forall(member(X-Y-Label, Points),
+           ( format(Out, '<circle cx="~1f" cy="~1f" r="3" fill="#1f77b4"/>~n', [X, Y]),
+             format(Out, '<text x="~1f" y="~d" text-anchor="middle" font-size="10">~w</text>~n',
+                    [X, Bottom + 14, Label])
+           )).
+
+guide(Out, Left, Right, Bottom, Height, Max, Value, Dash, Label) :-
+    Y is Bottom - Value / Max * Height,
+    format(Out, '<line x1="~d" y1="~1f" x2="~d" y2="~1f" stroke="gray" stroke-dasharray="~w"/>~n',
+           [Left, Y, Right, Y, Dash]),
+    format(Out, '<text x="~d" y="~1f" text-anchor="end" font-size="10" fill="gray">~w</text>~n',
+           [Right, Y - 3, Label]).

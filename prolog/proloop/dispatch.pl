@@ -1,0 +1,219 @@
+/*  PROLoop message dispatch tables.
+
+    A message is delivered by one first-argument indexed call: for every
+    message name and arity there is one dispatch predicate, with one
+    clause per receiver that understands the message.  Inheritance is
+    resolved before those clauses are made, so the cost of a delivery
+    does not depend on the class hierarchy.
+*/
+
+:- module(proloop_dispatch,
+          [ bind_method/3,              % +Receiver, +Name/Arity, +Implementation
+            unbind_receiver/1,          % +Receiver
+            deliver/2,                  % +Receiver, +Message
+            delivery_goal/3,            % +Receiver, +Message, -Goal
+            receiver_error/3            % +Formal, +Receiver, +Message
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(names).
+
+/** <module> PROLoop message dispatch
+
+The dispatch predicate of the message Name/Arity is named 'Name/Arity'
+and lives in this module.  Its clauses are
+
+    'Name/Arity'(Receiver, Message) :- Module:Implementation(Args..., Receiver).
+
+one for each receiver (instance or class) that understands the message.
+The clause of a receiver is made when the receiver is created or its
+class changes, so a send never walks the class hierarchy, and exactly
+one clause matches a receiver, so a deterministic method leaves no
+choice point.  A send is
+
+    (   'Name/Arity'(Receiver, Message)
+    *-> true
+    ;   undelivered(Receiver, Message)
+    )
+
+where undelivered/2 fails if the method failed and raises the error that
+explains why the message could not be delivered otherwise.
+*/
+
+:- dynamic
+    message_table/3,                    % Name, Arity, Predicate
+    binding/3.                          % Receiver, Name/Arity, ClauseRef
+
+%   message_predicate(+Name, +Arity, -Predicate) gives the dispatch
+%   predicate of messages Name/Arity, created on first use: once named it
+%   exists, so compiled sends never meet an unknown procedure.
+
+message_predicate(Name, Arity, Predicate) :-
+    (   message_table(Name, Arity, Predicate0)
+    ->  Predicate = Predicate0
+    ;   with_mutex(proloop_dispatch, create_message_predicate(Name, Arity, Predicate))
+    ).
+
+create_message_predicate(Name, Arity, Predicate) :-
+    (   message_table(Name, Arity, Predicate)
+    ->  true
+    ;   format(atom(Predicate), '~w/~d', [Name, Arity]),
+        dynamic(Predicate/2),
+        assertz(message_table(Name, Arity, Predicate))
+    ).
+
+%!  bind_method(+Receiver, +Signature, +Implementation) is det.
+%
+%   Make Receiver understand the messages Name/Arity (Signature) by
+%   running Implementation, a Module:PredicateName whose predicate takes
+%   the message arguments followed by the receiver.
+
+bind_method(Receiver, Name/Arity, Module:Implementation) :-
+    message_predicate(Name, Arity, Predicate),
+    functor(Message, Name, Arity),
+    Message =.. [_|Arguments],
+    append(Arguments, [Receiver], ImplementationArguments),
+    Goal =.. [Implementation|ImplementationArguments],
+    Head =.. [Predicate, Receiver, Message],
+    assertz((Head :- Module:Goal), Ref),
+    assertz(binding(Receiver, Name/Arity, Ref)).
+
+%!  unbind_receiver(+Receiver) is det.
+%
+%   Remove every dispatch clause of Receiver: from now on it understands
+%   no message.
+
+unbind_receiver(Receiver) :-
+    forall(retract(binding(Receiver, _, Ref)), erase(Ref)).
+
+%!  deliver(+Receiver, +Message) is nondet.
+%
+%   Run the method of Receiver for Message in the calling thread.  This
+%   is the run-time path of a send whose message is not known when the
+%   program is compiled; delivery_goal/3 gives the compiled path.
+%   Succeeds as often as the method does.
+%
+%   @error instantiation_error if Receiver or Message is unbound.
+%   @error type_error(callable, Message) if Message is not callable.
+%   @error existence_error(object, Receiver), existence_error(method,
+%   Name/Arity) as for compiled sends.
+
+deliver(Receiver, Message) :-
+    (   callable(Message)
+    ->  true
+    ;   var(Message)
+    ->  receiver_error(instantiation_error, Receiver, Message)
+    ;   receiver_error(type_error(callable, Message), Receiver, Message)
+    ),
+    functor(Message, Name, Arity),
+    (   atom(Receiver),
+        message_table(Name, Arity, Predicate)
+    ->  (   call(Predicate, Receiver, Message)
+        *-> true
+        ;   undelivered(Receiver, Message)
+        )
+    ;   undelivered(Receiver, Message)
+    ).
+
+%!  delivery_goal(+Receiver, +Message, -Goal) is det.
+%
+%   Goal delivers the callable Message to Receiver with a direct call of
+%   its dispatch predicate.  Used to compile sends whose message is
+%   known at load time; a receiver that is not known then is checked to
+%   be an atom at run time, because an unbound first argument would
+%   match every receiver's clause.
+
+delivery_goal(Receiver, Message, Goal) :-
+    functor(Message, Name, Arity),
+    message_predicate(Name, Arity, Predicate),
+    Call =.. [Predicate, Receiver, Message],
+    Send = (   proloop_dispatch:Call
+           *-> true
+           ;   proloop_dispatch:undelivered(Receiver, Message)
+           ),
+    (   atom(Receiver)
+    ->  Goal = Send
+    ;   Goal = (   atom(Receiver)
+               ->  Send
+               ;   proloop_dispatch:undelivered(Receiver, Message)
+               )
+    ).
+
+% No clause of the dispatch predicate gave a solution: fail if Receiver
+% understands the message (its method failed), else say why.  A name that
+% is registered but not bound here will be an object living elsewhere,
+% reached through the name server.
+undelivered(Receiver, Message) :-
+    (   var(Receiver)
+    ->  receiver_error(instantiation_error, Receiver, Message)
+    ;   \+ atom(Receiver)
+    ->  receiver_error(type_error(object_name, Receiver), Receiver, Message)
+    ;   functor(Message, Name, Arity),
+        binding(Receiver, Name/Arity, _)
+    ->  fail
+    ;   name_entry(Receiver, _Kind, _Location)
+    ->  functor(Message, Name, Arity),
+        receiver_error(existence_error(method, Name/Arity), Receiver, Message)
+    ;   receiver_error(existence_error(object, Receiver), Receiver, Message)
+    ).
+
+%!  receiver_error(+Formal, +Receiver, +Message)
+%
+%   Raise error(Formal, object(Receiver, Kind, Message)), where Kind is
+%   what the name server knows of Receiver: `class`, instance(Class) or
+%   `unknown`.  The context lets the message name the object, its class
+%   and the message.  Never returns.
+
+receiver_error(Formal, Receiver, Message) :-
+    (   atom(Receiver),
+        name_entry(Receiver, Kind0, _Location)
+    ->  Kind = Kind0
+    ;   Kind = unknown
+    ),
+    throw(error(Formal, object(Receiver, Kind, Message))).
+
+:- multifile prolog:message//1.
+
+prolog:message(error(Formal, object(Receiver, Kind, Message))) -->
+    receiver_problem(Formal, Receiver, Kind, Message).
+
+receiver_problem(existence_error(method, Name/Arity), Receiver, Kind, _) -->
+    receiver(Receiver, Kind),
+    [ ' does not understand ~q'-[Name/Arity] ],
+    understood_by(Kind).
+receiver_problem(existence_error(object, Receiver), Receiver, _, Message) -->
+    [ 'Unknown object ~q (message ~q)'-[Receiver, Message] ].
+receiver_problem(type_error(callable, Message), Receiver, Kind, Message) -->
+    [ 'Message to ' ], receiver(Receiver, Kind),
+    [ ' is not callable: ~q'-[Message] ].
+receiver_problem(type_error(list, Messages), Receiver, Kind, Messages) -->
+    [ 'Message list to ' ], receiver(Receiver, Kind),
+    [ ' is not a proper list: ~q'-[Messages] ].
+receiver_problem(type_error(object_name, Receiver), Receiver, _, Message) -->
+    [ 'Receiver of ~q is not an object name: ~q'-[Message, Receiver] ].
+receiver_problem(instantiation_error, Receiver, Kind, Message) -->
+    (   { var(Receiver) }
+    ->  [ 'Receiver of ~q is unbound'-[Message] ]
+    ;   [ 'Message to ' ], receiver(Receiver, Kind), [ ' is unbound' ]
+    ).
+receiver_problem(existence_error(instance_variable, Var), Receiver, Kind, _) -->
+    receiver(Receiver, Kind),
+    [ ' has no instance variable ~q'-[Var] ].
+
+receiver(Receiver, instance(Class)) -->
+    !,
+    [ '~q (an instance of ~q)'-[Receiver, Class] ].
+receiver(Receiver, class) -->
+    !,
+    [ 'class ~q'-[Receiver] ].
+receiver(Receiver, super(Father)) -->
+    !,
+    [ 'super of ~q (class ~q)'-[Receiver, Father] ].
+receiver(Receiver, _) -->
+    [ '~q'-[Receiver] ].
+
+understood_by(class) -->
+    !,
+    [ '; a class understands create/2' ].
+understood_by(_) -->
+    [].
