@@ -3,6 +3,26 @@
 
 :- module(proloop,
           [ (::)/2,                     % +Receiver, +Messages
+            (:&)/2,                     % +Receiver, +Messages
+            par_i/3,                    % +Receiver, +Messages, +Timeout
+            (:<<:)/2,                   % +Receiver, +Messages
+            (<<)/2,                     % +Receiver, +Messages
+            sync/0,
+            sync/1,                     % +Timeout
+            async_errors/1,             % -Errors
+            emergency_stop/0,
+            reset_emergency_stop/0,
+            emergency_stopped/0,
+            critical_section/2,         % +Name, +Options
+            current_critical_section/2, % ?Name, ?Options
+            enter/1,                    % +Name
+            enter/2,                    % +Name, +Timeout
+            leave/1,                    % +Name
+            with_critical_section/2,    % +Sections, :Goal
+            with_critical_section/3,    % +Sections, :Goal, +Options
+            critical_queue/3,           % +Name, -Holder, -Waiting
+            set_worker_pool/1,          % +Options
+            worker_pool/1,              % -Options
             a_kind_of/2,                % ?Instance, ?Class
             instance_of/2,              % ?Instance, ?Class
             inst/3,                     % ?Instance, ?Var, ?Value
@@ -16,6 +36,8 @@
 :- use_module(proloop/names, [name_server/1, name_space/1]).
 :- use_module(proloop/objects).
 :- use_module(proloop/messages).
+:- use_module(proloop/critical).
+:- use_module(proloop/workers, [set_worker_pool/1, worker_pool/1]).
 
 /** <module> PROLoop
 
@@ -36,8 +58,9 @@ messages sent with `Receiver :: Messages`.
     ?- robot_1 :: [swap, get_val(pos_nr1, P)].
     P = 2.
 
-The operators :& (PAR_I) and :<<: (PAR_II) are declared so that programs
-using them read; `<<` (PAR_III) keeps its standard priority.
+The concurrent operators are :& (PAR_I), :<<: (PAR_II, with sync/0) and
+`<<` (PAR_III, which keeps its standard priority); critical sections
+(library(proloop/critical)) keep robots that share a workspace apart.
 
 @see library(proloop/objects), library(proloop/names),
      library(proloop/messages)

@@ -12,7 +12,9 @@
             unbind_receiver/1,          % +Receiver
             deliver/2,                  % +Receiver, +Message
             delivery_goal/3,            % +Receiver, +Message, -Goal
-            receiver_error/3            % +Formal, +Receiver, +Message
+            receiver_error/3,           % +Formal, +Receiver, +Message
+            stop_dispatch/0,
+            resume_dispatch/0
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -42,7 +44,8 @@ explains why the message could not be delivered otherwise.
 
 :- dynamic
     message_table/3,                    % Name, Arity, Predicate
-    binding/3.                          % Receiver, Name/Arity, ClauseRef
+    binding/3,                          % Receiver, Name/Arity, ClauseRef
+    stop_clause/1.                      % ClauseRef
 
 %   message_predicate(+Name, +Arity, -Predicate) gives the dispatch
 %   predicate of messages Name/Arity, created on first use: once named it
@@ -59,8 +62,38 @@ create_message_predicate(Name, Arity, Predicate) :-
     ->  true
     ;   format(atom(Predicate), '~w/~d', [Name, Arity]),
         dynamic(Predicate/2),
-        assertz(message_table(Name, Arity, Predicate))
+        assertz(message_table(Name, Arity, Predicate)),
+        (   stop_clause(_)
+        ->  add_stop_clause(Predicate)
+        ;   true
+        )
     ).
+
+%!  stop_dispatch is det.
+%
+%   Makes every delivery raise `proloop_stopped`, by a first clause in
+%   every dispatch predicate, until resume_dispatch/0: an emergency stop
+%   costs the sends nothing while it is not in force.
+
+stop_dispatch :-
+    with_mutex(proloop_dispatch,
+               (   stop_clause(_)
+               ->  true
+               ;   forall(message_table(_, _, Predicate), add_stop_clause(Predicate))
+               )).
+
+add_stop_clause(Predicate) :-
+    Head =.. [Predicate, _, _],
+    asserta((Head :- throw(proloop_stopped)), Ref),
+    assertz(stop_clause(Ref)).
+
+%!  resume_dispatch is det.
+%
+%   Undoes stop_dispatch/0.
+
+resume_dispatch :-
+    with_mutex(proloop_dispatch,
+               forall(retract(stop_clause(Ref)), erase(Ref))).
 
 %!  bind_method(+Receiver, +Signature, +Implementation) is det.
 %

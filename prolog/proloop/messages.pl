@@ -3,19 +3,47 @@
 
 :- module(proloop_messages,
           [ (::)/2,                     % +Receiver, +Messages
+            (:&)/2,                     % +Receiver, +Messages
+            par_i/3,                    % +Receiver, +Messages, +Timeout
+            (:<<:)/2,                   % +Receiver, +Messages
+            (<<)/2,                     % +Receiver, +Messages
+            sync/0,
+            sync/1,                     % +Timeout
+            async_errors/1,             % -Errors
+            exclusive/2,                % +Self, :Goal
+            emergency_stop/0,
+            reset_emergency_stop/0,
+            emergency_stopped/0,
             op(600, xfy, ::),
             op(600, xfy, :&),
             op(600, xfy, :<<:)
           ]).
 :- use_module(library(error)).
 :- use_module(library(apply)).
+:- use_module(library(lists)).
 :- use_module(dispatch).
+:- use_module(names, [name_entry/3]).
+:- use_module(mailbox).
+:- use_module(workers).
+:- use_module(deadline).
 
 /** <module> PROLoop message passing
 
-`Receiver :: Messages` is the SEQ operator: Messages, one message or a
-list of messages, run one after another in the caller's thread; the send
-fails when a method fails and exceptions reach the caller.
+Messages are sent with four operators that give four degrees of
+concurrency.  Messages is one message or a list of messages.
+
+| operator | between objects | methods of one list | sender waits | results |
+|----------|-----------------|---------------------|--------------|---------|
+| `O :: Ms` (SEQ)      | no  | one after another  | yes | bindings at once |
+| `O :& Ms` (PAR_I)    | no  | all at the same time | yes, for all | bindings at once |
+| `O :<<: Ms` (PAR_II) | yes | one after another  | no  | bindings at sync |
+| `O << Ms` (PAR_III)  | yes | all at the same time | no | none |
+
+SEQ runs in the caller's thread.  PAR_I and PAR_III run on the worker
+pool of library(proloop/workers); PAR_II lists go to the receiver's
+mailbox (library(proloop/mailbox)).  Messages and results cross between
+threads as copies: bindings come back only by the unifications the table
+lists.
 
 Every operator delivers a single message with deliver/2 (or the goal of
 delivery_goal/3 when the message is known at compile time), which only
@@ -85,3 +113,195 @@ user:goal_expansion(Receiver :: Messages, Goal) :-
     prolog_load_context(module, Module),
     proloop_objects:program_module(Module),
     compiled_send(Receiver, Messages, Goal).
+
+
+                 /*******************************
+                 *     CONCURRENT OPERATORS     *
+                 *******************************/
+
+%!  :&(+Receiver, +Messages) is semidet.
+%
+%   PAR_I: runs every message of Messages at the same time on the worker
+%   pool and waits for all of them; then their bindings are unified into
+%   Messages.  If one fails or raises, the others are cancelled (their
+%   cleanup handlers run) and the send fails or raises that exception.
+%   Waits at most the time given by the flag `proloop_timeout`.
+%
+%   @error time_limit_exceeded if the timeout runs out (all are cancelled)
+%   @error proloop_stopped during an emergency stop
+
+Receiver :& Messages :-
+    default_timeout(Timeout),
+    par_i(Receiver, Messages, Timeout).
+
+%!  par_i(+Receiver, +Messages, +Timeout) is semidet.
+%
+%   As `Receiver :& Messages`, waiting at most Timeout seconds (or
+%   `infinite`).
+
+par_i(Receiver, Messages, Timeout) :-
+    must_be_timeout(Timeout),
+    checked_send(Receiver, Messages, List),
+    maplist(delivery_job(Receiver), List, Jobs),
+    run_concurrently(Jobs, Timeout).
+
+delivery_job(Receiver, Message, Message-(proloop_dispatch:deliver(Receiver, Message))).
+
+%!  :<<:(+Receiver, +Messages) is det.
+%
+%   PAR_II: posts the list Messages to Receiver, which runs it in order
+%   after everything this sender posted to it before, while the sender
+%   goes on.  The results come back at the sender's next sync/0, which a
+%   method activation does before it returns.
+
+Receiver :<<: Messages :-
+    checked_send(Receiver, Messages, List),
+    post(Receiver, List, proloop_messages:deliver_all(List, Receiver)).
+
+deliver_all([], _).
+deliver_all([Message|Messages], Receiver) :-
+    deliver(Receiver, Message),
+    !,
+    deliver_all(Messages, Receiver).
+
+%!  <<(+Receiver, +Messages) is det.
+%
+%   PAR_III: starts every message of Messages at the same time on the
+%   worker pool and goes on; no bindings come back.  A message that
+%   fails or raises is reported with print_message/2 and kept for
+%   async_errors/1.
+
+Receiver << Messages :-
+    checked_send(Receiver, Messages, List),
+    forall(member(Message, List),
+           run_detached(async(Receiver, Message),
+                        proloop_dispatch:deliver(Receiver, Message))).
+
+:- dynamic async_error_/3.              % Receiver, Message, Problem
+
+:- multifile proloop_workers:detached_problem/2.
+
+proloop_workers:detached_problem(async(Receiver, Message), Problem) :-
+    assertz(async_error_(Receiver, Message, Problem)),
+    print_message(error, proloop(async_problem(Receiver, Message, Problem))).
+
+%!  async_errors(-Errors) is det.
+%
+%   Errors lists, oldest first, the PAR_III messages that failed or
+%   raised since the last call, as async_error(Receiver, Message,
+%   Problem) with Problem `failed` or exception(E); the list is cleared.
+
+async_errors(Errors) :-
+    with_mutex(proloop_async_errors,
+               findall(async_error(R, M, P), retract(async_error_(R, M, P)), Errors)).
+
+%   checked_send(+Receiver, +Messages, -List): the checks a send makes in
+%   the sender, so that a bad send is reported to the one who made it
+%   rather than in another thread.
+
+checked_send(Receiver, Messages, List) :-
+    not_stopped,
+    (   var(Messages)
+    ->  receiver_error(instantiation_error, Receiver, Messages)
+    ;   is_list(Messages)
+    ->  List = Messages
+    ;   Messages = [_|_]
+    ->  receiver_error(type_error(list, Messages), Receiver, Messages)
+    ;   List = [Messages]
+    ),
+    forall(member(Message, List), callable_message(Receiver, Message)),
+    (   var(Receiver)
+    ->  receiver_error(instantiation_error, Receiver, Messages)
+    ;   \+ atom(Receiver)
+    ->  receiver_error(type_error(object_name, Receiver), Receiver, Messages)
+    ;   name_entry(Receiver, _, _)
+    ->  true
+    ;   receiver_error(existence_error(object, Receiver), Receiver, Messages)
+    ).
+
+callable_message(Receiver, Message) :-
+    (   var(Message)
+    ->  receiver_error(instantiation_error, Receiver, Message)
+    ;   callable(Message)
+    ->  true
+    ;   receiver_error(type_error(callable, Message), Receiver, Message)
+    ).
+
+%!  exclusive(+Self, :Goal) is semidet.
+%
+%   What `exclusive(Goal)` in a method body compiles to: runs Goal once
+%   holding the reentrant lock of the object Self, so that the exclusive
+%   parts of the methods of one object never run at the same time.
+
+:- meta_predicate exclusive(+, 0).
+
+exclusive(Self, Goal) :-
+    atom_concat('proloop exclusive ', Self, Mutex),
+    with_mutex(Mutex, Goal).
+
+
+                 /*******************************
+                 *        EMERGENCY STOP        *
+                 *******************************/
+
+:- dynamic stopped_/0.
+
+%!  emergency_stop is det.
+%
+%   Cancels every method running on the worker pool and in mailboxes
+%   (their cleanup handlers run; their senders get the exception
+%   `proloop_stopped`), calls every clause of the hook
+%   proloop_messages:stop_robots/0, which robot drivers define to halt
+%   their hardware, and makes every new message raise `proloop_stopped`
+%   until reset_emergency_stop/0.  A method running by SEQ in another
+%   thread stops at its next message.
+
+:- multifile stop_robots/0.
+
+emergency_stop :-
+    with_mutex(proloop_emergency,
+               (   stopped_
+               ->  true
+               ;   assertz(stopped_),
+                   stop_dispatch
+               )),
+    print_message(warning, proloop(emergency_stop)),
+    forall(catch(stop_robots, Error, (print_message(error, Error), fail)), true),
+    cancel_all_jobs(proloop_stopped),
+    cancel_all_mailboxes(proloop_stopped).
+
+%!  reset_emergency_stop is det.
+%
+%   Ends the emergency stop: messages are delivered again.
+
+reset_emergency_stop :-
+    with_mutex(proloop_emergency,
+               (   retract(stopped_)
+               ->  resume_dispatch
+               ;   true
+               )).
+
+%!  emergency_stopped is semidet.
+%
+%   True while an emergency stop is in force.
+
+emergency_stopped :-
+    stopped_.
+
+not_stopped :-
+    (   stopped_
+    ->  throw(proloop_stopped)
+    ;   true
+    ).
+
+:- multifile prolog:message//1.
+
+prolog:message(proloop(async_problem(Receiver, Message, failed))) -->
+    [ 'PAR_III message ~q to ~q failed'-[Message, Receiver] ].
+prolog:message(proloop(async_problem(Receiver, Message, exception(E)))) -->
+    [ 'PAR_III message ~q to ~q raised: '-[Message, Receiver] ],
+    '$messages':translate_message(E).
+prolog:message(proloop(emergency_stop)) -->
+    [ 'PROLoop emergency stop: running methods cancelled, messages refused until reset_emergency_stop/0' ].
+prolog:message(proloop_stopped) -->
+    [ 'PROLoop is in emergency stop (see reset_emergency_stop/0)' ].

@@ -15,6 +15,7 @@
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(occurs), [sub_term/2]).
 :- use_module(names).
 :- use_module(dispatch).
 
@@ -467,7 +468,8 @@ define_method(Head, Body, Module, File, Clauses) :-
         append(Arguments, [Self], ImplementationArguments),
         ImplementationHead =.. [Implementation|ImplementationArguments],
         replace_self(Body, Self, Body1),
-        method_body(Body1, Self, Father, Module, MethodBody),
+        method_body(Body1, Self, Father, Module, MethodBody0),
+        activation_body(MethodBody0, Module, MethodBody),
         ImplementationArity is Arity + 1,
         Clauses = [ (:- discontiguous(Implementation/ImplementationArity)),
                     (ImplementationHead :- MethodBody)
@@ -479,6 +481,16 @@ define_method(Head, Body, Module, File, Clauses) :-
                          resolve_class(Class)
                        ))
         )
+    ).
+
+% A body that posts PAR_II lists syncs them before the method returns,
+% so that their results are never lost; other bodies pay nothing for it.
+activation_body(Body, Module, Activation) :-
+    (   sub_term(Post, Body),
+        compound(Post),
+        compound_name_arity(Post, ':<<:', 2)
+    ->  Activation = proloop_mailbox:sync_activation(Module:Body)
+    ;   Activation = Body
     ).
 
 replace_self(Term, Self, Replaced) :-
@@ -508,6 +520,10 @@ method_body(get_val(Var, Value), Self, _, _, proloop_objects:get_val(Self, Var, 
     !.
 method_body(set_val(Var, Value), Self, _, _, proloop_objects:set_val(Self, Var, Value)) :-
     !.
+method_body(exclusive(Goal), Self, Father, Module,
+            proloop_messages:exclusive(Self, Module:Expanded)) :-
+    !,
+    method_body(Goal, Self, Father, Module, Expanded).
 method_body(Receiver :: Messages, Self, Father, _,
             proloop_objects:send_super(Father, Messages, Self)) :-
     Receiver == super,

@@ -1,0 +1,355 @@
+:- module(proloop_workers,
+          [ run_concurrently/2,         % +Jobs, +Timeout
+            run_detached/2,             % +Description, :Goal
+            set_worker_pool/1,          % +Options
+            worker_pool/1,              % -Options
+            cancel_all_jobs/1           % +Reason
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(option)).
+:- use_module(deadline).
+
+/** <module> The worker pool of PROLoop
+
+Methods that run "at the same time" (the PAR_I and PAR_III operators) run
+on a pool of persistent worker threads: no thread is created per message.
+The pool keeps at least `min` workers (by default the number of cores)
+and grows, up to `max`, while every worker is busy and jobs wait.  Robot
+methods often wait (for an arm, a sensor, a critical section) rather than
+compute, and a waiting method must never keep another one from starting:
+that is what the growth is for.  Workers beyond `min` end after some idle
+seconds.
+
+A job is a goal with a template: the worker runs the goal once and sends
+back the instantiated template, `failed`, or the exception.  Jobs can be
+cancelled: a queued job is withdrawn, a running one receives an exception
+in its worker, so that its cleanup handlers run.
+*/
+
+:- meta_predicate
+    run_detached(+, 0).
+
+:- dynamic
+    worker_/1,                          % Thread
+    pool_setting_/2.                    % Name, Value
+
+% The flags proloop_workers and proloop_busy count the workers alive and
+% those running a job; each worker keeps the id of its job in the global
+% variable '$proloop_job', which is what cancellation checks.
+
+pool_setting_(min, Cores) :-
+    current_prolog_flag(cpu_count, Cores0),
+    Cores is max(1, Cores0).
+pool_setting_(max, 256).
+pool_setting_(idle, 10).
+
+setting(Name, Value) :-
+    once(pool_setting_(Name, Value)).
+
+%!  set_worker_pool(+Options) is det.
+%
+%   Configures the pool: min(N) workers kept alive (default: the number of
+%   cores), max(N) workers at most (default 256), idle(Seconds) before a
+%   worker beyond `min` ends (default 10).  Running workers are not
+%   stopped; a smaller `max` applies to the workers started from now on.
+%
+%   @error domain_error(worker_pool_option, O) for an unknown option
+%   @error domain_error(worker_pool, Options) if min exceeds max
+
+set_worker_pool(Options) :-
+    must_be(list, Options),
+    maplist(check_pool_option, Options),
+    setting(min, Min0), setting(max, Max0), setting(idle, Idle0),
+    option(min(Min), Options, Min0),
+    option(max(Max), Options, Max0),
+    option(idle(Idle), Options, Idle0),
+    (   Min =< Max
+    ->  true
+    ;   domain_error(worker_pool, Options)
+    ),
+    with_mutex(proloop_workers,
+               ( retractall(pool_setting_(_, _)),
+                 assertz(pool_setting_(min, Min)),
+                 assertz(pool_setting_(max, Max)),
+                 assertz(pool_setting_(idle, Idle)) )).
+
+check_pool_option(Option) :-
+    (   var(Option)
+    ->  instantiation_error(Option)
+    ;   Option = min(N)
+    ->  must_be(positive_integer, N)
+    ;   Option = max(N)
+    ->  must_be(positive_integer, N)
+    ;   Option = idle(S)
+    ->  must_be(number, S)
+    ;   domain_error(worker_pool_option, Option)
+    ).
+
+%!  worker_pool(-Options) is det.
+%
+%   Options describes the pool: min/1, max/1, idle/1 and workers(N), the
+%   number of workers alive now.
+
+worker_pool([min(Min), max(Max), idle(Idle), workers(N)]) :-
+    setting(min, Min),
+    setting(max, Max),
+    setting(idle, Idle),
+    flag(proloop_workers, N, N).
+
+job_queue(Queue) :-
+    (   catch(message_queue_property(Queue, alias(proloop_jobs)), _, fail)
+    ->  true
+    ;   with_mutex(proloop_workers,
+                   (   catch(message_queue_property(Queue, alias(proloop_jobs)), _, fail)
+                   ->  true
+                   ;   message_queue_create(Queue, [alias(proloop_jobs)])
+                   ))
+    ).
+
+%   Called before a job is queued: start a worker unless enough of them
+%   are idle for the jobs already waiting.  The common case, an idle
+%   worker at hand, takes no lock.
+
+ensure_worker(Queue) :-
+    (   enough_workers(Queue)
+    ->  true
+    ;   with_mutex(proloop_workers,
+                   (   enough_workers(Queue)
+                   ->  true
+                   ;   start_worker(Queue)
+                   ))
+    ).
+
+enough_workers(Queue) :-
+    flag(proloop_workers, Workers, Workers),
+    setting(min, Min),
+    (   Workers < Min
+    ->  fail
+    ;   setting(max, Max),
+        Workers >= Max
+    ->  true
+    ;   flag(proloop_busy, Busy, Busy),
+        message_queue_property(Queue, size(Waiting)),
+        Busy + Waiting < Workers
+    ).
+
+start_worker(Queue) :-
+    flag(proloop_workers, N, N + 1),
+    thread_create(worker_loop(Queue), Thread, [detached(true)]),
+    assertz(worker_(Thread)).
+
+worker_loop(Queue) :-
+    nb_setval('$proloop_job', none),
+    setting(idle, Idle),
+    (   thread_get_message(Queue, job(Id, Client, Job), [timeout(Idle)])
+    ->  run_job(Id, Client, Job),
+        worker_loop(Queue)
+    ;   retire_or_continue(Queue)
+    ).
+
+retire_or_continue(Queue) :-
+    thread_self(Me),
+    with_mutex(proloop_workers,
+               (   flag(proloop_workers, Workers, Workers),
+                   setting(min, Min),
+                   Workers > Min
+               ->  flag(proloop_workers, _, Workers - 1),
+                   retract(worker_(Me)),
+                   Retire = true
+               ;   Retire = false
+               )),
+    (   Retire == true
+    ->  true
+    ;   worker_loop(Queue)
+    ).
+
+%   The job runs under catch/3 so that nothing it does ends the worker.
+%   The reply goes to the client last, after the worker has cleared its
+%   job: a cancellation that arrives later finds nothing to cancel.
+
+run_job(Id, Client, Template-Goal) :-
+    setup_call_cleanup(
+        ( flag(proloop_busy, B, B + 1),
+          nb_setval('$proloop_job', Id) ),
+        job_result(Goal, Template, Result),
+        ( nb_setval('$proloop_job', none),
+          flag(proloop_busy, B1, B1 - 1) )),
+    reply(Client, Id, Result).
+
+job_result(Goal, Template, Result) :-
+    catch(( call(Goal) -> Result = true(Template) ; Result = failed ),
+          Error,
+          Result = exception(Error)).
+
+reply(none, _, _) :- !.
+reply(Client, Id, Result) :-
+    catch(thread_send_message(Client, '$proloop_done'(Id, Result)), _, true).
+
+%!  run_concurrently(+Jobs, +Timeout) is semidet.
+%
+%   Runs every job of Jobs, a list of Template-Goal, at the same time on
+%   the pool and waits for all of them.  Each goal runs once, on a copy;
+%   when all succeed, each Template is unified with its instantiated copy.
+%   When one fails or raises, the others are cancelled (their cleanup runs
+%   before this predicate returns) and the call fails or raises the first
+%   exception.  Timeout is `infinite` or seconds; when it runs out every
+%   job is cancelled and `time_limit_exceeded` is raised.
+
+run_concurrently(Jobs, Timeout) :-
+    job_queue(Queue),
+    thread_self(Me),
+    maplist(submit(Queue, Me), Jobs, Ids),
+    deadline(Timeout, Deadline),
+    setup_call_catcher_cleanup(
+        true,
+        collect(Ids, Queue, Deadline, [], Results),
+        Catcher,
+        cancel_unfinished(Catcher, Ids, Queue)),
+    outcome(Jobs, Ids, Results).
+
+submit(Queue, Client, Template-Goal, Id) :-
+    flag(proloop_job, Id, Id + 1),
+    ensure_worker(Queue),
+    thread_send_message(Queue, job(Id, Client, Template-Goal)).
+
+%   collect(+Pending, +Queue, +Deadline, +Results0, -Results): waits for
+%   the replies of Pending; at the first failure or exception the others
+%   are cancelled and only their replies are awaited.
+
+collect([], _, _, Results, Results) :- !.
+collect(Pending, Queue, Deadline, Results0, Results) :-
+    (   receive_done(Pending, Deadline, Id, Result)
+    ->  selectchk(Id, Pending, Pending1),
+        Results1 = [Id-Result|Results0],
+        (   Result = true(_)
+        ->  collect(Pending1, Queue, Deadline, Results1, Results)
+        ;   cancel_jobs(Pending1, Queue, proloop_cancelled),
+            collect(Pending1, Queue, infinite, Results1, Results)
+        )
+    ;   cancel_jobs(Pending, Queue, time_limit_exceeded),
+        collect(Pending, Queue, infinite, [timeout-exception(time_limit_exceeded)|Results0], Results)
+    ).
+
+%   A reply for a job not pending is a late answer to a call that was
+%   cancelled and has gone: it is dropped.
+
+receive_done(Pending, Deadline, Id, Result) :-
+    deadline_wait_options(Deadline, Options),
+    thread_self(Me),
+    thread_get_message(Me, '$proloop_done'(Id0, Result0), Options),
+    (   memberchk(Id0, Pending)
+    ->  Id = Id0,
+        Result = Result0
+    ;   receive_done(Pending, Deadline, Id, Result)
+    ).
+
+%   Cancelling: a job still queued is withdrawn, and answered here as
+%   cancelled; a running job gets the exception in its worker.
+
+cancel_jobs(Ids, Queue, Reason) :-
+    thread_self(Me),
+    forall(member(Id, Ids),
+           (   thread_get_message(Queue, job(Id, _, _), [timeout(0)])
+           ->  thread_send_message(Me, '$proloop_done'(Id, exception(Reason)))
+           ;   signal_workers(cancel_if_running(Id, Reason))
+           )).
+
+%   Which worker runs a job is known only to that worker, so all are
+%   asked; cancellation is rare and the pool small.
+
+signal_workers(Goal) :-
+    forall(worker_(Worker),
+           catch(thread_signal(Worker, Goal), _, true)).
+
+cancel_if_running(Id, Reason) :-
+    (   nb_current('$proloop_job', Id)
+    ->  throw(Reason)
+    ;   true
+    ).
+
+%   When the caller itself is interrupted while it waits, its jobs are
+%   cancelled and their replies drained, so nothing keeps running for a
+%   caller that is gone.
+
+cancel_unfinished(exit, _, _) :- !.
+cancel_unfinished(_, Ids, Queue) :-
+    cancel_jobs(Ids, Queue, proloop_cancelled),
+    thread_self(Me),
+    forall(member(Id, Ids),
+           ignore(thread_get_message(Me, '$proloop_done'(Id, _), [timeout(0)]))).
+
+outcome(Jobs, Ids, Results) :-
+    (   first_problem(Ids, Results, Problem)
+    ->  (   Problem = exception(Error)
+        ->  throw(Error)
+        ;   fail
+        )
+    ;   maplist(unify_result(Results), Jobs, Ids)
+    ).
+
+%   The first problem in time is the one reported: failures and exceptions
+%   of the jobs cancelled because of it are consequences.
+
+first_problem(_, Results, Problem) :-
+    reverse(Results, InOrder),
+    member(_-Result, InOrder),
+    Result \= true(_),
+    !,
+    Problem = Result.
+
+unify_result(Results, Template-_, Id) :-
+    memberchk(Id-true(Copy), Results),
+    Template = Copy.
+
+%!  run_detached(+Description, :Goal) is det.
+%
+%   Runs Goal once on the pool without waiting for it.  If Goal fails or
+%   raises, the hook proloop_workers:detached_problem(Description, Problem)
+%   is called in the worker, with Problem `failed` or exception(E).
+
+run_detached(Description, Goal) :-
+    job_queue(Queue),
+    flag(proloop_job, Id, Id + 1),
+    ensure_worker(Queue),
+    thread_send_message(Queue, job(Id, none, Description-detached(Description, Goal))).
+
+:- multifile detached_problem/2.
+
+detached(Description, Goal) :-
+    catch(( call(Goal) -> true ; report_detached(Description, failed) ),
+          Error,
+          report_detached(Description, exception(Error))).
+
+report_detached(Description, Problem) :-
+    (   catch(detached_problem(Description, Problem), _, fail)
+    ->  true
+    ;   print_message(error, proloop_workers(detached_problem(Description, Problem)))
+    ).
+
+%!  cancel_all_jobs(+Reason) is det.
+%
+%   Withdraws every queued job (its client receives exception(Reason)) and
+%   raises Reason in every running job.
+
+cancel_all_jobs(Reason) :-
+    job_queue(Queue),
+    forall(thread_get_message(Queue, job(Id, Client, _), [timeout(0)]),
+           reply(Client, Id, exception(Reason))),
+    signal_workers(cancel_running(Reason)).
+
+cancel_running(Reason) :-
+    (   nb_current('$proloop_job', Id),
+        Id \== none
+    ->  throw(Reason)
+    ;   true
+    ).
+
+:- multifile prolog:message//1.
+
+prolog:message(proloop_workers(detached_problem(Description, failed))) -->
+    [ 'Detached job ~p failed'-[Description] ].
+prolog:message(proloop_workers(detached_problem(Description, exception(E)))) -->
+    [ 'Detached job ~p raised: '-[Description] ],
+    '$messages':translate_message(E).

@@ -1,0 +1,69 @@
+/*  Test program: objects whose methods meet through message queues, so
+    that tests can tell which methods really run at the same time.
+*/
+:- module(concurrent_robots, [journal/1, clear_journal/0]).
+:- use_module(library(proloop)).
+
+:- dynamic journal_/1.
+
+journal(Entries) :-
+    findall(Entry, journal_(Entry), Entries).
+
+clear_journal :-
+    retractall(journal_(_)).
+
+note(Entry) :-
+    assertz(journal_(Entry)).
+
+class(worker, object, [count = 0, log = []]).
+
+% Signals Other, then waits (at most Seconds) for its own signal: two of
+% these complete only if they run at the same time.
+method(meet(Mine, Other, Seconds)) :-
+    thread_send_message(Other, go),
+    thread_get_message(Mine, go, [timeout(Seconds)]).
+method(echo(X, X)).
+method(count(N)) :-
+    get_val(count, N).
+method(increment) :-
+    exclusive(( get_val(count, N),
+                N1 is N + 1,
+                set_val(count, N1) )).
+method(append_log(Entry)) :-
+    exclusive(( get_val(log, L),
+                set_val(log, [Entry|L]) )).
+method(refuse) :-
+    fail.
+method(explode) :-
+    throw(exploded).
+% Blocks until cancelled, noting that its cleanup ran.
+method(block(Tag, Ready)) :-
+    setup_call_cleanup(true,
+                       ( thread_send_message(Ready, blocking(Tag)),
+                         thread_get_message(Ready, never_sent(Tag)) ),
+                       note(cleaned(Tag))).
+% Waits until block(Tag, Ready) runs, then fails or raises: its sibling
+% must then be cancelled while it is running.
+method(after_block_refuse(Ready, Tag)) :-
+    thread_get_message(Ready, blocking(Tag)),
+    fail.
+method(after_block_explode(Ready, Tag)) :-
+    thread_get_message(Ready, blocking(Tag)),
+    throw(exploded).
+% Posts to itself and returns: the activation syncs before returning.
+method(posts_to_self(A, B)) :-
+    self :<<: echo(first, A),
+    self :<<: [increment, echo(second, B)].
+method(nested_par(X)) :-
+    self :& [echo(a, A), echo(b, B)],
+    X = A-B.
+method(square(X, Y)) :-
+    Y is X * X.
+method(busy_sum(N, S)) :-
+    numlist(1, N, L),
+    sum_list(L, S).
+method(signal(Queue, Term)) :-
+    thread_send_message(Queue, Term).
+
+:- worker :: create(cw_1, none).
+:- worker :: create(cw_2, none).
