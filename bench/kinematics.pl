@@ -12,7 +12,7 @@
 :- use_module(library(proloop/kinematics)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
-:- use_module(library(filesex)).
+:- use_module(lib/bench_report).
 
 :- initialization(main, main).
 
@@ -39,9 +39,10 @@ main :-
     maplist(measure(Count), Cases, Results),
     with_output_to(string(Report), report(Results)),
     write(Report),
-    make_directory_path('out/bench'),
-    write_file('out/bench/kinematics.txt', Report),
-    svg_chart('out/bench/kinematics.svg', Results),
+    write_text_file('out/bench/kinematics.txt', Report),
+    maplist(chart_bar, Results, Bars),
+    svg_bar_chart('out/bench/kinematics.svg',
+                  'RV-M1 transformation cost, ns per pose', Bars),
     format("~nWrote out/bench/kinematics.txt and out/bench/kinematics.svg~n").
 
 %   A trajectory through the workspace: a spiral over the table, so that
@@ -62,18 +63,9 @@ spiral_pose(Count, I, pose(X, Y, Z, -90, Roll)) :-
 
 measure(Count, case(Label, Goal), result(Label, Nanoseconds)) :-
     repetitions(Runs),
-    numlist(1, Runs, Rs),
-    maplist(run_once(Goal), Rs, Times),
-    min_list(Times, Best),
+    best_time(Goal, Runs, Best),
     Nanoseconds is Best * 1.0e9 / Count,
     format(user_error, "  measured ~w~n", [Label]).
-
-run_once(Goal, _, Seconds) :-
-    garbage_collect,
-    statistics(cputime, T0),
-    \+ \+ call(Goal),
-    statistics(cputime, T1),
-    Seconds is T1 - T0.
 
 report(Results) :-
     result_time(Results, 'backward, pure Prolog', Prolog),
@@ -107,36 +99,10 @@ result_time(Results, Label, Ns) :-
 verdict(Goal, met) :- call(Goal), !.
 verdict(_, 'not met').
 
-write_file(File, Text) :-
-    setup_call_cleanup(open(File, write, Out),
-                       write(Out, Text),
-                       close(Out)).
-
-%   A horizontal bar chart on a logarithmic axis: the figures span two
-%   orders of magnitude.
-svg_chart(File, Results) :-
-    length(Results, N),
-    Height is 60 + N*34,
-    maplist([result(_, Ns), Ns]>>true, Results, Values),
-    max_list(Values, Max),
-    AxisMax is 10**ceiling(log10(Max)),
-    setup_call_cleanup(
-        open(File, write, Out),
-        ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="760" height="~d" font-family="sans-serif" font-size="13">~n', [Height]),
-          format(Out, '<rect width="100%" height="100%" fill="white"/>~n', []),
-          format(Out, '<text x="10" y="22" font-size="15" font-weight="bold">RV-M1 transformation cost, ns per pose (log scale)</text>~n', []),
-          foldl(svg_bar(Out, AxisMax), Results, 0, _),
-          format(Out, '</svg>~n', [])
-        ),
-        close(Out)).
-
-svg_bar(Out, AxisMax, result(Label, Ns), I, I1) :-
-    I1 is I + 1,
-    Y is 40 + I*34,
-    Width is max(2, 380 * log10(max(1, Ns)) / log10(AxisMax)),
-    (   sub_atom(Label, _, _, _, native) -> Colour = '#2b7bb9' ; Colour = '#c0504d' ),
-    TextY is Y + 17,
-    format(Out, '<text x="10" y="~d">~w</text>~n', [TextY, Label]),
-    format(Out, '<rect x="270" y="~d" width="~1f" height="24" fill="~w"/>~n', [Y, Width, Colour]),
-    LabelX is 276 + Width,
-    format(Out, '<text x="~1f" y="~d">~0f ns</text>~n', [LabelX, TextY, Ns]).
+chart_bar(result(Label, Ns), bar(Label, Ns, ns, Colour)) :-
+    (   sub_atom(Label, _, _, _, native)
+    ->  Colour = '#2b7bb9'
+    ;   sub_atom(Label, _, _, _, 'pure Prolog')
+    ->  Colour = '#c0504d'
+    ;   Colour = '#999999'
+    ).
