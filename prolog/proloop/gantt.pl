@@ -1,0 +1,471 @@
+:- module(proloop_gantt,
+          [ gantt/1,                    % +Schedule
+            gantt/2,                    % +Schedule, +Options
+            gantt_svg/2,                % +Schedule, +File
+            gantt_svg/3,                % +Schedule, +File, +Options
+            write_allocation/2,         % +Schedule, +File
+            read_allocation/2,          % +File, -Allocation
+            check_allocation/3          % +Problem, +Allocation, -Schedule
+          ]).
+:- use_module(library(apply)).
+:- use_module(library(error)).
+:- use_module(library(filesex)).
+:- use_module(library(lists)).
+:- use_module(library(option)).
+:- use_module(library(pairs)).
+:- use_module(library(proloop/task_graph)).
+:- use_module(library(proloop/schedule)).
+
+/** <module> Gantt charts and allocation files
+
+Shows a schedule(Length, LowerBound, Status, Slots) of
+library(proloop/schedule) as a Gantt chart on the terminal (gantt/1) or
+as SVG (gantt_svg/2), and writes and reads the allocation of tasks to
+processors as at(Task, Processor) facts, the book's allocate.pro.
+
+An allocation file is also how a user schedules by hand: write at/2
+facts, one per task, listing each processor's tasks in the order it is to
+run them, and check_allocation/3 validates them and computes the
+schedule they give.  Every task starts as soon as its processor has
+finished the task before it and all its predecessors have finished.
+*/
+
+%!  gantt(+Schedule) is det.
+%!  gantt(+Schedule, +Options) is det.
+%
+%   Prints Schedule as a Gantt chart on current_output: a header with
+%   length, lower bound and status, one row per processor with the task
+%   names in their time slots, dots for idle time and the idle total at
+%   the end of the row, and a time ruler below.  The chart is scaled to
+%   the terminal width, or to width(Columns) when given.  It has a row
+%   for every processor a task uses, or processors(N) rows when given
+%   (a schedule may leave processors unused).
+
+gantt(Schedule) :-
+    gantt(Schedule, []).
+
+gantt(Schedule, Options) :-
+    must_be(list, Options),
+    schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options),
+    (   option(width(Width), Options)
+    ->  must_be(positive_integer, Width)
+    ;   terminal_width(Width)
+    ),
+    plural(Processors, Plural),
+    format("Length ~w (~w, lower bound ~w) on ~d processor~a~n",
+           [Length, Status, Lower, Processors, Plural]),
+    RowWidth is max(10, Width - 16),
+    Scale is RowWidth / max(1, Length),
+    forall(between(1, Processors, P),
+           processor_row(P, Slots, Length, Scale, RowWidth)),
+    ruler(Length, Scale, RowWidth).
+
+plural(1, '') :- !.
+plural(_, s).
+
+terminal_width(Width) :-
+    (   catch(tty_size(_, Columns), _, fail)
+    ->  Width = Columns
+    ;   Width = 80
+    ).
+
+schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options) :-
+    must_be(nonvar, Schedule),
+    (   Schedule = schedule(Length, Lower, Status, Slots), is_list(Slots)
+    ->  true
+    ;   type_error(schedule, Schedule)
+    ),
+    foldl(max_processor, Slots, 0, Used),
+    (   option(processors(Processors), Options)
+    ->  must_be(positive_integer, Processors),
+        (   Processors >= Used
+        ->  true
+        ;   domain_error(processors_at_least(Used), Processors)
+        )
+    ;   Processors = Used
+    ).
+
+max_processor(slot(_, P, _, _), M0, M) :-
+    M is max(M0, P).
+
+%   A row is a list of characters, idle ('.') by default; each slot
+%   writes '|' and then its name; a name that does not fit is cut and
+%   ends in '~', so that it does not read as another task.  A slot too
+%   short to show at the scale still gets one column.
+
+processor_row(P, Slots, Length, Scale, Width) :-
+    length(Row0, Width),
+    maplist(=(0'.), Row0),
+    Row1 =.. [row|Row0],
+    include(on_processor(P), Slots, Mine),
+    forall(member(slot(Name, _, Start, End), Mine),
+           paint_slot(Row1, Width, Scale, Name, Start, End)),
+    Row1 =.. [_|Codes],
+    foldl(busy_time, Mine, 0, Busy),
+    Idle is Length - Busy,
+    format("P~w~t~5|~s| idle ~w~n", [P, Codes, Idle]).
+
+on_processor(P, slot(_, P, _, _)).
+
+paint_slot(Row, Width, Scale, Name, Start, End) :-
+    C0 is min(Width - 1, floor(Start * Scale)),
+    C1 is max(C0 + 1, min(Width, floor(End * Scale))),
+    format(codes(NameCodes), "~w", [Name]),
+    Cells is C1 - C0,
+    label_codes(Cells, NameCodes, Label),
+    foldl(paint_cell(Row), Label, C0, _).
+
+label_codes(Cells, Name, Label) :-
+    (   Cells =:= 1
+    ->  Label = [0'|]
+    ;   Room is Cells - 1,
+        length(Name, L),
+        (   L =< Room
+        ->  Pad is Room - L,
+            length(Spaces, Pad),
+            maplist(=(0' ), Spaces),
+            append([0'||Name], Spaces, Label)
+        ;   Keep is Room - 1,
+            length(Shown, Keep),
+            append(Shown, _, Name),
+            append([0'||Shown], [0'~], Label)
+        )
+    ).
+
+paint_cell(Row, Code, C, C1) :-
+    I is C + 1,
+    nb_setarg(I, Row, Code),
+    C1 is C + 1.
+
+busy_time(slot(_, _, Start, End), B0, B) :-
+    B is B0 + End - Start.
+
+%   Ticks at a round step (1, 2 or 5 times a power of ten) leaving room
+%   for the labels.
+
+ruler(Length, Scale, Width) :-
+    tick_step(Length, Width, Step),
+    findall(T, (between(0, Length, T), T mod Step =:= 0), Ticks0),
+    (   last(Ticks0, Length)
+    ->  Ticks = Ticks0
+    ;   append(Ticks0, [Length], Ticks)
+    ),
+    length(Line0, Width),
+    maplist(=(0'-), Line0),
+    Line =.. [line|Line0],
+    length(Labels0, Width),
+    maplist(=(0' ), Labels0),
+    Labels =.. [labels|Labels0],
+    foldl(place_tick(Line, Labels, Scale, Width), Ticks, -1, _),
+    Line =.. [_|LineCodes],
+    Labels =.. [_|LabelCodes],
+    format("~t~5|~s~n", [LineCodes]),
+    format("~t~5|~s~n", [LabelCodes]).
+
+tick_step(Length, Width, Step) :-
+    MaxTicks is max(1, Width // 8),
+    Raw is max(1, Length / MaxTicks),
+    Power is 10 ** floor(log10(Raw)),
+    member(M, [1, 2, 5, 10]),
+    Step is integer(M * Power),
+    Step >= Raw,
+    !.
+
+place_tick(Line, Labels, Scale, Width, T, Free, Next) :-
+    C is min(Width - 1, floor(T * Scale)),
+    I is C + 1,
+    nb_setarg(I, Line, 0'+),
+    format(codes(Text), "~w", [T]),
+    length(Text, L),
+    Begin is min(C, Width - L),
+    (   Begin > Free, Begin >= 0
+    ->  foldl(paint_cell(Labels), Text, Begin, _),
+        Next is Begin + L
+    ;   Next = Free
+    ).
+
+
+                 /*******************************
+                 *              SVG             *
+                 *******************************/
+
+%!  gantt_svg(+Schedule, +File) is det.
+%!  gantt_svg(+Schedule, +File, +Options) is det.
+%
+%   Writes Schedule as an SVG Gantt chart to File, creating its
+%   directory when needed: one row per processor, a box per task with its
+%   name, hatched idle time, a time axis with round ticks, and a title
+%   with length, lower bound and status.  Option processors(N) as for
+%   gantt/2.
+
+gantt_svg(Schedule, File) :-
+    gantt_svg(Schedule, File, []).
+
+gantt_svg(Schedule, File, Options) :-
+    must_be(list, Options),
+    schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options),
+    must_be(atomic, File),
+    file_directory_name(File, Dir),
+    make_directory_path(Dir),
+    setup_call_cleanup(
+        open(File, write, Out, [encoding(utf8)]),
+        write_svg(Out, Length, Lower, Status, Slots, Processors),
+        close(Out)).
+
+write_svg(Out, Length, Lower, Status, Slots, Processors) :-
+    Left = 60, Top = 40, RowH = 36, ChartW = 900,
+    Width is Left + ChartW + 20,
+    Height is Top + Processors * RowH + 50,
+    Scale is ChartW / max(1, Length),
+    format(Out, '<?xml version="1.0" encoding="UTF-8"?>~n', []),
+    format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="~w" height="~w" \c
+                 font-family="sans-serif" font-size="12">~n', [Width, Height]),
+    format(Out, '<defs><pattern id="idle" width="6" height="6" \c
+                 patternUnits="userSpaceOnUse" patternTransform="rotate(45)">\c
+                 <line x1="0" y1="0" x2="0" y2="6" stroke="#ccc" stroke-width="2"/>\c
+                 </pattern></defs>~n', []),
+    format(Out, '<text x="~w" y="20" font-size="14">Length ~w (~w, lower bound ~w) \c
+                 on ~w processors</text>~n', [Left, Length, Status, Lower, Processors]),
+    forall(between(1, Processors, P),
+           svg_row(Out, P, Slots, Left, Top, RowH, Scale, Length)),
+    AxisY is Top + Processors * RowH + 5,
+    svg_axis(Out, Length, Left, AxisY, Scale, ChartW),
+    format(Out, '</svg>~n', []).
+
+svg_row(Out, P, Slots, Left, Top, RowH, Scale, Length) :-
+    Y is Top + (P - 1) * RowH,
+    BoxH is RowH - 6,
+    TextY is Y + RowH / 2 + 4,
+    RowW is Length * Scale,
+    format(Out, '<text x="10" y="~w">P~w</text>~n', [TextY, P]),
+    format(Out, '<rect x="~w" y="~w" width="~3f" height="~w" fill="url(#idle)" \c
+                 stroke="#999"/>~n', [Left, Y, RowW, BoxH]),
+    forall(member(slot(Name, P, Start, End), Slots),
+           svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale)).
+
+svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale) :-
+    X is Left + Start * Scale,
+    W is (End - Start) * Scale,
+    term_hash(Name, Hash),
+    Hue is Hash mod 360,
+    format(Out, '<rect x="~3f" y="~w" width="~3f" height="~w" \c
+                 fill="hsl(~w,60%,75%)" stroke="#333"><title>~w: ~w-~w</title></rect>~n',
+           [X, Y, W, BoxH, Hue, Name, Start, End]),
+    format(atom(Label), '~w', [Name]),
+    atom_length(Label, L),
+    (   W >= L * 7 + 2
+    ->  TX is X + W / 2,
+        TY is Y + BoxH / 2 + 4,
+        xml_escaped(Label, Escaped),
+        format(Out, '<text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
+               [TX, TY, Escaped])
+    ;   true
+    ).
+
+svg_axis(Out, Length, Left, Y, Scale, ChartW) :-
+    X1 is Left + ChartW,
+    format(Out, '<line x1="~w" y1="~w" x2="~w" y2="~w" stroke="#000"/>~n',
+           [Left, Y, X1, Y]),
+    tick_step(Length, 100, Step),
+    forall(( between(0, Length, T), T mod Step =:= 0 ),
+           ( X is Left + T * Scale,
+             Y2 is Y + 5, TY is Y + 18,
+             format(Out, '<line x1="~3f" y1="~w" x2="~3f" y2="~w" stroke="#000"/>\c
+                          <text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
+                    [X, Y, X, Y2, X, TY, T]) )).
+
+xml_escaped(Atom, Escaped) :-
+    atom_codes(Atom, Codes),
+    foldl(escape_code, Codes, Parts, []),
+    atom_codes(Escaped, Parts).
+
+escape_code(0'<, Parts, Rest) :- !, append(`&lt;`, Rest, Parts).
+escape_code(0'>, Parts, Rest) :- !, append(`&gt;`, Rest, Parts).
+escape_code(0'&, Parts, Rest) :- !, append(`&amp;`, Rest, Parts).
+escape_code(C, [C|Rest], Rest).
+
+
+                 /*******************************
+                 *          ALLOCATIONS         *
+                 *******************************/
+
+%!  write_allocation(+Schedule, +File) is det.
+%
+%   Writes the allocation of Schedule to File as at(Task, Processor)
+%   facts, processor by processor and on each processor in start order
+%   (the order check_allocation/3 runs them in), each with its time slot
+%   as a comment.  Creates the directory of File when needed.
+
+write_allocation(Schedule, File) :-
+    schedule_parts(Schedule, Length, _, Status, Slots, Processors, []),
+    must_be(atomic, File),
+    file_directory_name(File, Dir),
+    make_directory_path(Dir),
+    setup_call_cleanup(
+        open(File, write, Out, [encoding(utf8)]),
+        ( length(Slots, Count),
+          format(Out, "% Allocation of ~d tasks to ~d processors, length ~w (~w).~n",
+                 [Count, Processors, Length, Status]),
+          forall(member(slot(Name, P, Start, End), Slots),
+                 format(Out, "at(~q, ~d).~t~30|% ~w-~w~n", [Name, P, Start, End]))
+        ),
+        close(Out)).
+
+%!  read_allocation(+File, -Allocation) is det.
+%
+%   Reads the at(Task, Processor) facts of File into the list
+%   Allocation, in file order.  A term that is not at/2 with a ground
+%   task and a positive integer processor raises a syntax error naming
+%   the file and line.
+
+read_allocation(File, Allocation) :-
+    must_be(atomic, File),
+    absolute_file_name(File, Path, [access(read)]),
+    setup_call_cleanup(
+        open(Path, read, In),
+        read_at_facts(In, Path, Allocation),
+        close(In)).
+
+read_at_facts(In, Path, Facts) :-
+    read_term(In, Term, [term_position(Pos)]),
+    (   Term == end_of_file
+    ->  Facts = []
+    ;   stream_position_data(line_count, Pos, Line),
+        (   Term = at(Task, P), ground(Task), integer(P), P >= 1
+        ->  Facts = [at(Task, P)|Rest],
+            read_at_facts(In, Path, Rest)
+        ;   throw(error(syntax_error(allocation(Term)),
+                        file(Path, Line, -1, 0)))
+        )
+    ).
+
+%!  check_allocation(+Problem, +Allocation, -Schedule) is det.
+%
+%   Validates Allocation, a list of at(Task, Processor) terms as
+%   read_allocation/2 returns, against Problem and computes the Schedule
+%   it gives: each processor runs its tasks in the order of Allocation,
+%   each task as soon as its processor is free and its predecessors have
+%   finished.  The processors are those numbered in Allocation, and
+%   Schedule's lower bound and status are for that many processors.
+%
+%   Errors: existence_error(task, Task) for a task not in Problem,
+%   permission_error(allocate, task, Task) for a task allocated twice,
+%   existence_error(allocation, Task) for a task not allocated,
+%   type_error(allocation, Term) for a term that is not at(Task,
+%   Processor) with a positive integer processor, and
+%   domain_error(executable_allocation, Waits) when the processor orders
+%   contradict the precedences; Waits lists waits(Task, Processor,
+%   Predecessor) for every processor stuck at that point.
+
+check_allocation(Problem, Allocation, Schedule) :-
+    must_be(list, Allocation),
+    problem_graph(Problem, Graph),
+    maplist(allocation_entry(Graph), Allocation, Entries),
+    pairs_keys(Entries, Tasks0),
+    msort(Tasks0, Tasks),
+    (   append(_, [I, I|_], Tasks)
+    ->  graph_task(Graph, I, Name, _),
+        permission_error(allocate, task, Name)
+    ;   true
+    ),
+    (   graph_task(Graph, I, Name, _), \+ memberchk(I-_, Entries)
+    ->  existence_error(allocation, Name)
+    ;   true
+    ),
+    foldl(max_entry_processor, Entries, 0, Processors),
+    numlist(1, Processors, Ps),
+    maplist(processor_queue(Entries), Ps, Queues),
+    Graph = graph(N, _, _, _, _, _, _, _),
+    functor(Finish, finish, N),
+    run_queues(Queues, Graph, Finish, Starts),
+    findall(slot(Name, P, S, E),
+            ( member(s(P, S, E, I), Starts), graph_task(Graph, I, Name, _) ),
+            Slots0),
+    sort(0, @=<, Slots0, Slots1),
+    sort_slots(Slots1, Slots),
+    foldl(slot_end, Slots, 0, Length),
+    schedule_lower_bound(Problem, Processors, Bound),
+    (   Length =< Bound
+    ->  Status = optimal, Lower = Length
+    ;   Status = feasible, Lower = Bound
+    ),
+    Schedule = schedule(Length, Lower, Status, Slots).
+
+allocation_entry(Graph, Term, I-P) :-
+    (   nonvar(Term), Term = at(Name, P), integer(P), P >= 1
+    ->  true
+    ;   type_error(allocation, Term)
+    ),
+    (   ground(Name), graph_task(Graph, I, Name, _)
+    ->  true
+    ;   existence_error(task, Name)
+    ).
+
+max_entry_processor(_-P, M0, M) :-
+    M is max(M0, P).
+
+processor_queue(Entries, P, q(P, 0, Tasks)) :-
+    findall(I, member(I-P, Entries), Tasks).
+
+%   Start the first waiting task of any processor whose predecessors
+%   have all finished; when no processor can go on, the allocation
+%   deadlocks.
+
+run_queues(Queues, Graph, Finish, Starts) :-
+    (   maplist(empty_queue, Queues)
+    ->  Starts = []
+    ;   select(q(P, Free, [I|Rest]), Queues, Others),
+        Graph = graph(_, _, Times, Preds, _, _, _, _),
+        arg(I, Preds, Ps),
+        maplist(finished(Finish), Ps, Ends),
+        !,
+        max_list([Free|Ends], Start),
+        arg(I, Times, D),
+        End is Start + D,
+        nb_setarg(I, Finish, End),
+        Starts = [s(P, Start, End, I)|More],
+        run_queues([q(P, End, Rest)|Others], Graph, Finish, More)
+    ;   findall(waits(Name, P, PredName),
+                ( member(q(P, _, [I|_]), Queues),
+                  arg(4, Graph, Preds), arg(I, Preds, Ps),
+                  once(( member(Pr, Ps), arg(Pr, Finish, E), var(E) )),
+                  graph_task(Graph, I, Name, _),
+                  graph_task(Graph, Pr, PredName, _) ),
+                Waits),
+        domain_error(executable_allocation, Waits)
+    ).
+
+empty_queue(q(_, _, [])).
+
+finished(Finish, I, End) :-
+    arg(I, Finish, End),
+    nonvar(End).
+
+sort_slots(Slots0, Slots) :-
+    map_list_to_pairs(slot_key, Slots0, Keyed),
+    keysort(Keyed, Sorted),
+    pairs_values(Sorted, Slots).
+
+slot_key(slot(_, P, S, _), P-S).
+
+slot_end(slot(_, _, _, E), M0, M) :-
+    M is max(M0, E).
+
+
+                 /*******************************
+                 *           MESSAGES           *
+                 *******************************/
+
+:- multifile prolog:error_message//1.
+
+prolog:error_message(syntax_error(allocation(Term))) -->
+    [ 'expected at(Task, Processor) with a positive integer processor, found ~q'-
+      [Term] ].
+prolog:error_message(domain_error(executable_allocation, Waits)) -->
+    [ 'The allocation deadlocks: the processor orders contradict the precedences:' ],
+    waits(Waits).
+
+waits([]) --> [].
+waits([waits(Task, P, Pred)|Waits]) -->
+    [ nl, '    task ~q on processor ~w waits for ~q'-[Task, P, Pred] ],
+    waits(Waits).

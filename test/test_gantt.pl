@@ -1,0 +1,156 @@
+:- module(test_gantt, []).
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(readutil)).
+:- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/gantt)).
+
+:- prolog_load_context(directory, Dir),
+   directory_file_path(Dir, '../data/stg', Data),
+   retractall(user:file_search_path(stg_data, _)),
+   assertz(user:file_search_path(stg_data, Data)).
+
+small(problem([task(a, 4), task(b, 3), task(c, 2), task(d, 5)],
+              [prec(a, c), prec(b, c), prec(b, d)])).
+
+contains(Text, Part) :-
+    sub_string(Text, _, _, _, Part),
+    !.
+
+with_tmp_file(Ext, Path, Goal) :-
+    setup_call_cleanup(
+        tmp_file_stream(Path, Out, [extension(Ext)]),
+        ( close(Out), Goal ),
+        ( exists_file(Path) -> delete_file(Path) ; true )).
+
+with_lines(Lines, Path, Goal) :-
+    setup_call_cleanup(
+        ( tmp_file_stream(text, Path, Out),
+          forall(member(L, Lines), format(Out, "~w~n", [L])),
+          close(Out) ),
+        Goal,
+        delete_file(Path)).
+
+:- begin_tests(gantt).
+
+test(terminal) :-
+    small(P),
+    schedule(P, 2, S, [algorithm(exact)]),
+    with_output_to(string(Text), gantt(S, [width(60)])),
+    split_string(Text, "\n", "", Lines0),
+    exclude(==(""), Lines0, Lines),
+    length(Lines, 5),
+    Lines = [Header, Row1, Row2, Ruler, Labels],
+    contains(Header, "Length 8 (optimal, lower bound 8) on 2 processors"),
+    sub_string(Row1, 0, _, _, "P1"),
+    sub_string(Row2, 0, _, _, "P2"),
+    contains(Text, "|a"), contains(Text, "|b"),
+    contains(Text, "|c"), contains(Text, "|d"),
+    contains(Row1, "idle 0"),
+    contains(Ruler, "+---"),
+    sub_string(Labels, _, _, 0, "8"),
+    forall(member(L, Lines), ( string_length(L, Len), Len =< 60 + 8 )).
+
+test(idle_shown) :-
+    S = schedule(10, 8, feasible, [slot(x, 1, 0, 4), slot(y, 1, 6, 10), slot(z, 2, 0, 2)]),
+    with_output_to(string(Text), gantt(S, [width(40)])),
+    contains(Text, "idle 2"),
+    contains(Text, "idle 8"),
+    contains(Text, "..").
+
+test(long_names_not_cut) :-
+    S = schedule(2, 2, optimal, [slot(a_very_long_task_name, 1, 0, 1), slot(b, 1, 1, 2)]),
+    with_output_to(string(Text), gantt(S, [width(30)])),
+    \+ contains(Text, "a_very_long_task_name"),
+    contains(Text, "~"),
+    contains(Text, "|b").
+
+test(unused_processors) :-
+    S = schedule(2, 2, optimal, [slot(a, 1, 0, 2)]),
+    with_output_to(string(Text), gantt(S, [width(30), processors(3)])),
+    contains(Text, "on 3 processors"),
+    contains(Text, "P3"),
+    contains(Text, "idle 2").
+
+test(bad_schedule, [error(type_error(schedule, foo))]) :-
+    gantt(foo).
+
+test(svg) :-
+    small(P),
+    schedule(P, 2, S, []),
+    with_tmp_file(svg, File, ( gantt_svg(S, File), read_file_to_string(File, Svg, []) )),
+    contains(Svg, "<svg"),
+    contains(Svg, "</svg>"),
+    forall(member(N, ["a", "b", "c", "d"]),
+           ( format(string(Title), "<title>~w: ", [N]), contains(Svg, Title) )).
+
+:- end_tests(gantt).
+
+:- begin_tests(allocation).
+
+test(round_trip) :-
+    absolute_file_name(stg_data('50/rand0000.stg'), Path, [access(read)]),
+    read_stg(Path, P),
+    schedule(P, 4, S, [time_limit(1)]),
+    with_tmp_file(pl, File,
+                  ( write_allocation(S, File),
+                    read_allocation(File, Allocation) )),
+    length(Allocation, 50),
+    check_allocation(P, Allocation, S2),
+    S2 = schedule(L2, _, _, _),
+    S = schedule(L, _, _, _),
+    L2 =< L.
+
+test(round_trip_exact) :-
+    small(P),
+    schedule(P, 2, S, [algorithm(exact)]),
+    with_tmp_file(pl, File,
+                  ( write_allocation(S, File),
+                    read_allocation(File, Allocation) )),
+    check_allocation(P, Allocation, S2),
+    S2 == S.
+
+test(user_allocation) :-
+    small(P),
+    check_allocation(P, [at(b, 1), at(d, 1), at(a, 2), at(c, 2)], S),
+    S == schedule(8, 8, optimal,
+                  [slot(b, 1, 0, 3), slot(d, 1, 3, 8),
+                   slot(a, 2, 0, 4), slot(c, 2, 4, 6)]).
+
+test(user_allocation_waits) :-
+    small(P),
+    check_allocation(P, [at(a, 1), at(b, 1), at(d, 1), at(c, 2)], S),
+    S = schedule(12, 8, feasible, Slots),
+    memberchk(slot(c, 2, 7, 9), Slots).
+
+test(unknown_task, [error(existence_error(task, zz))]) :-
+    small(P),
+    check_allocation(P, [at(a, 1), at(b, 1), at(c, 1), at(d, 1), at(zz, 1)], _).
+
+test(twice, [error(permission_error(allocate, task, a))]) :-
+    small(P),
+    check_allocation(P, [at(a, 1), at(b, 1), at(c, 1), at(d, 1), at(a, 2)], _).
+
+test(missing, [error(existence_error(allocation, d))]) :-
+    small(P),
+    check_allocation(P, [at(a, 1), at(b, 1), at(c, 1)], _).
+
+test(bad_processor, [error(type_error(allocation, at(a, 0)))]) :-
+    small(P),
+    check_allocation(P, [at(a, 0), at(b, 1), at(c, 1), at(d, 1)], _).
+
+test(deadlock) :-
+    small(P),
+    catch(check_allocation(P, [at(c, 1), at(a, 1), at(b, 2), at(d, 2)], _), E, true),
+    E = error(domain_error(executable_allocation, Waits), _),
+    Waits == [waits(c, 1, a)],
+    phrase(prolog:translate_message(E), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)),
+    contains(Text, "deadlocks").
+
+test(read_error) :-
+    with_lines(["at(a, 1).", "at(b, x)."], File,
+               catch(read_allocation(File, _), E, true)),
+    E = error(syntax_error(allocation(at(b, x))), file(_, 2, _, _)).
+
+:- end_tests(allocation).

@@ -1,0 +1,221 @@
+:- module(test_schedule, []).
+:- use_module(library(plunit)).
+:- use_module(library(apply)).
+:- use_module(library(csv)).
+:- use_module(library(lists)).
+:- use_module(library(pairs)).
+:- use_module(library(proloop/schedule)).
+
+:- prolog_load_context(directory, Dir),
+   directory_file_path(Dir, '../data/stg', Data),
+   retractall(user:file_search_path(stg_data, _)),
+   assertz(user:file_search_path(stg_data, Data)).
+
+stg(Name, Problem) :-
+    absolute_file_name(stg_data(Name), Path, [access(read)]),
+    read_stg(Path, Problem).
+
+%   published(?Graph, ?P, ?Lower, ?Upper) from optimal.csv.
+
+published(Graph, P, Lower, Upper) :-
+    absolute_file_name(stg_data('optimal.csv'), Path, [access(read)]),
+    csv_read_file(Path, [_|Rows]),
+    member(row(Graph, P, Lower, Upper), Rows).
+
+%   valid_schedule(+Problem, +P, +Schedule) checks everything a schedule
+%   promises: every task once with its own time, on a processor 1..P,
+%   no two tasks overlapping on a processor, every precedence respected,
+%   and a length and bound that fit the slots.
+
+valid_schedule(problem(Tasks, Precs), P,
+               schedule(Length, Lower, Status, Slots)) :-
+    must_be(list, Slots),
+    length(Tasks, N),
+    length(Slots, N),
+    forall(member(task(Name, Time), Tasks),
+           ( aggregate_all(count, member(slot(Name, _, _, _), Slots), 1),
+             memberchk(slot(Name, Proc, Start, End), Slots),
+             End - Start =:= Time,
+             Start >= 0,
+             between(1, P, Proc) )),
+    forall(member(prec(A, B), Precs),
+           ( memberchk(slot(A, _, _, EndA), Slots),
+             memberchk(slot(B, _, StartB, _), Slots),
+             EndA =< StartB )),
+    forall(between(1, P, Proc),
+           ( findall(S-E, member(slot(_, Proc, S, E), Slots), Intervals0),
+             msort(Intervals0, Intervals),
+             no_overlap(Intervals) )),
+    foldl([slot(_, _, _, E), M0, M]>>(M is max(M0, E)), Slots, 0, Length),
+    Lower =< Length,
+    (   Status == optimal
+    ->  Lower =:= Length
+    ;   Status == feasible
+    ).
+
+no_overlap([]).
+no_overlap([_]).
+no_overlap([_-E1, S2-E2|Rest]) :-
+    E1 =< S2,
+    no_overlap([S2-E2|Rest]).
+
+algorithms([list(cp_misf), list(hlfet), best_first, exact]).
+
+:- begin_tests(lower_bound).
+
+test(chain) :-
+    schedule_lower_bound(problem([task(a, 3), task(b, 4), task(c, 5)],
+                                 [prec(a, b), prec(b, c)]), 3, B),
+    B == 12.
+
+%   ⌈12/2⌉ = 6, but Fernandez-Bussell sees that [1, 5] must hold 9 units
+%   of work and finds the optimum, 7.
+test(independent) :-
+    schedule_lower_bound(problem([task(a, 3), task(b, 4), task(c, 5)], []), 2, B),
+    B == 7.
+
+test(empty) :-
+    schedule_lower_bound(problem([], []), 2, B),
+    B == 0.
+
+%   Fernandez-Bussell lifts robot.stg above max(CP, work/P) at P=3 and 4.
+test(robot_fernandez_bussell, forall(member(P-Expected, [2-1242, 3-843, 4-657, 5-569]))) :-
+    stg('robot.stg', Problem),
+    schedule_lower_bound(Problem, P, B),
+    B == Expected.
+
+test(never_above_optimum) :-
+    forall(( published(Graph, P, Lower, Upper),
+             sub_atom(Graph, 0, _, _, '50/rand00') ),
+           ( stg(Graph, Problem),
+             schedule_lower_bound(Problem, P, B),
+             assertion(B =< Upper),
+             (   Lower == Upper
+             ->  assertion(B =< Lower)
+             ;   true
+             ) )).
+
+test(bad_processors, [error(type_error(positive_integer, 0))]) :-
+    schedule_lower_bound(problem([], []), 0, _).
+
+:- end_tests(lower_bound).
+
+:- begin_tests(valid_schedules).
+
+test(every_algorithm,
+     forall(( member(Graph, ['50/rand0000.stg', '50/rand0030.stg', '50/rand0114.stg']),
+              member(P, [2, 4, 8]),
+              algorithms(As), member(A, As) ))) :-
+    stg(Graph, Problem),
+    schedule(Problem, P, S, [algorithm(A), time_limit(0.3)]),
+    valid_schedule(Problem, P, S).
+
+test(robot, forall(( member(P, [3, 4]), algorithms(As), member(A, As) ))) :-
+    stg('robot.stg', Problem),
+    schedule(Problem, P, S, [algorithm(A), time_limit(0.3)]),
+    valid_schedule(Problem, P, S).
+
+test(zero_times, forall(( algorithms(As), member(A, As) ))) :-
+    Problem = problem([task(a, 0), task(b, 2), task(c, 0), task(d, 3), task(e, 0)],
+                      [prec(a, b), prec(a, d), prec(b, c), prec(d, c), prec(c, e)]),
+    schedule(Problem, 2, S, [algorithm(A)]),
+    valid_schedule(Problem, 2, S),
+    S = schedule(3, _, optimal, _).
+
+test(empty_problem) :-
+    schedule(problem([], []), 3, S, []),
+    S == schedule(0, 0, optimal, []).
+
+test(more_processors_than_tasks) :-
+    Problem = problem([task(a, 2), task(b, 3)], []),
+    schedule(Problem, 5, S, [algorithm(exact)]),
+    valid_schedule(Problem, 5, S),
+    S = schedule(3, 3, optimal, _).
+
+test(list_is_not_searched) :-
+    stg('robot.stg', Problem),
+    schedule(Problem, 3, S, [algorithm(list(cp_misf))]),
+    S = schedule(Length, 843, feasible, _),
+    Length > 843.
+
+test(bad_algorithm, [error(domain_error(schedule_algorithm, magic))]) :-
+    schedule(problem([], []), 2, _, [algorithm(magic)]).
+
+test(bad_processors, [error(type_error(positive_integer, two))]) :-
+    schedule(problem([], []), two, _, []).
+
+test(bad_problem, [error(type_error(problem, foo))]) :-
+    schedule(foo, 2, _, []).
+
+:- end_tests(valid_schedules).
+
+%   Brute force over every topological order, each task appended to a
+%   chosen processor as early as it can start; that space contains an
+%   optimal schedule, so its minimum is the optimum.
+
+brute_force(problem(Tasks, Precs), P, Best) :-
+    aggregate_all(min(L), brute_length(Tasks, Precs, P, L), Best).
+
+brute_length(Tasks, Precs, P, Length) :-
+    length(Free, P),
+    maplist(=(0), Free),
+    place(Tasks, Precs, Free, [], Length).
+
+place([], _, Free, _, Length) :-
+    max_list(Free, Length).
+place(Tasks, Precs, Free0, Done, Length) :-
+    select(task(T, D), Tasks, Rest),
+    \+ ( member(prec(A, T), Precs), \+ memberchk(A-_, Done) ),
+    findall(E, ( member(prec(A, T), Precs), memberchk(A-E, Done) ), Ends),
+    max_list([0|Ends], Ready),
+    nth1(Proc, Free0, F, Others),
+    \+ ( nth1(Prev, Free0, F0), Prev < Proc, F0 == F ),
+    Start is max(Ready, F),
+    End is Start + D,
+    nth1(Proc, Free, End, Others),
+    place(Rest, Precs, Free, [T-End|Done], Length).
+
+random_problem(Seed, N, problem(Tasks, Precs)) :-
+    set_random(seed(Seed)),
+    findall(task(I, D), ( between(1, N, I), random_between(1, 6, D) ), Tasks),
+    findall(prec(A, B),
+            ( between(1, N, B), between(1, N, A), A < B, random(X), X < 0.3 ),
+            Precs).
+
+:- begin_tests(optimality).
+
+test(exact_matches_brute_force, forall(between(1, 12, Seed))) :-
+    random_problem(Seed, 6, Problem),
+    P is 2 + Seed mod 2,
+    brute_force(Problem, P, Best),
+    schedule(Problem, P, S, [algorithm(exact), time_limit(60)]),
+    valid_schedule(Problem, P, S),
+    S = schedule(Length, _, Status, _),
+    assertion(Status == optimal),
+    assertion(Length == Best).
+
+test(best_first_matches_brute_force, forall(between(13, 20, Seed))) :-
+    random_problem(Seed, 6, Problem),
+    brute_force(Problem, 2, Best),
+    schedule(Problem, 2, S, [algorithm(best_first), time_limit(60)]),
+    S = schedule(Length, _, Status, _),
+    assertion(Status == optimal),
+    assertion(Length == Best).
+
+test(robot_exact, forall(member(P-Opt, [2-1242, 3-843, 5-569]))) :-
+    stg('robot.stg', Problem),
+    schedule(Problem, P, S, [algorithm(exact), time_limit(60)]),
+    valid_schedule(Problem, P, S),
+    S = schedule(Length, _, optimal, _),
+    Length == Opt.
+
+test(stg_exact, forall(member(Graph-P, ['50/rand0000.stg'-2, '50/rand0002.stg'-2,
+                                        '50/rand0030.stg'-4]))) :-
+    once(published(Graph, P, Opt, Opt)),
+    stg(Graph, Problem),
+    schedule(Problem, P, S, [algorithm(exact), time_limit(60)]),
+    S = schedule(Length, _, optimal, _),
+    Length == Opt.
+
+:- end_tests(optimality).
+

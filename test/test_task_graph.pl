@@ -1,0 +1,197 @@
+:- module(test_task_graph, []).
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(proloop/task_graph)).
+
+:- prolog_load_context(directory, Dir),
+   directory_file_path(Dir, '../data/stg', Data),
+   retractall(user:file_search_path(stg_data, _)),
+   assertz(user:file_search_path(stg_data, Data)).
+
+stg(Name, Path) :-
+    absolute_file_name(stg_data(Name), Path, [access(read)]).
+
+%   with_file(+Lines, -Path, :Goal) runs Goal with Path naming a
+%   temporary file holding Lines.
+
+with_file(Lines, Path, Goal) :-
+    setup_call_cleanup(
+        ( tmp_file_stream(text, Path, Out),
+          forall(member(L, Lines), format(Out, "~w~n", [L])),
+          close(Out) ),
+        Goal,
+        delete_file(Path)).
+
+contains(Text, Part) :-
+    sub_string(Text, _, _, _, Part),
+    !.
+
+error_text(Error, Text) :-
+    phrase(prolog:translate_message(Error), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)).
+
+stg_error(Lines, Line, Reason, Text) :-
+    with_file(Lines, Path,
+              catch(read_stg(Path, _), E, true)),
+    E = error(syntax_error(task_graph(Reason)), file(File, Line, _, _)),
+    File == Path,
+    error_text(E, Text).
+
+:- begin_tests(read_stg).
+
+test(robot) :-
+    stg('robot.stg', File),
+    read_stg(File, problem(Tasks, Precs)),
+    length(Tasks, 88),
+    length(Precs, 131),
+    \+ memberchk(task(0, _), Tasks),
+    \+ memberchk(task(89, _), Tasks),
+    aggregate_all(sum(T), member(task(_, T), Tasks), 2483).
+
+test(random_50) :-
+    stg('50/rand0000.stg', File),
+    read_stg(File, problem(Tasks, _)),
+    findall(I, member(task(I, _), Tasks), Ids),
+    numlist(1, 50, Ids).
+
+test(good_small) :-
+    with_file([ "2", "0 0 0", "1 5 1 0", "2 3 1 1", "3 0 1 2", "# info" ], Path,
+              read_stg(Path, P)),
+    P == problem([task(1, 5), task(2, 3)], [prec(1, 2)]).
+
+test(not_an_integer) :-
+    stg_error([ "2", "0 0 0", "1 x 1 0", "2 3 1 1", "3 0 1 2" ], 3,
+              not_an_integer("x"), Text),
+    contains(Text, ":3: "),
+    contains(Text, "not an integer").
+
+test(predecessor_count) :-
+    stg_error([ "2", "0 0 0", "1 5 1 0", "2 3 2 1", "3 0 1 2" ], 4,
+              predecessor_count(2, 1), _).
+
+test(unknown_predecessor) :-
+    stg_error([ "2", "0 0 0", "1 5 1 7", "2 3 1 1", "3 0 1 2" ], 3,
+              predecessor(7), _).
+
+test(wrong_id) :-
+    stg_error([ "2", "0 0 0", "2 5 1 0", "2 3 1 1", "3 0 1 2" ], 3,
+              task_id(1, 2), _).
+
+test(missing_lines) :-
+    stg_error([ "3", "0 0 0", "1 5 1 0", "2 3 1 1" ], 4,
+              missing_task_lines(5, 3), Text),
+    contains(Text, "expected 5 task lines").
+
+test(dummy_time) :-
+    stg_error([ "1", "0 4 0", "1 5 1 0", "2 0 1 1" ], 2, dummy_time(0, 4), _).
+
+test(empty) :-
+    stg_error([ "# nothing" ], 1, empty_file, _).
+
+test(cycle) :-
+    with_file([ "3", "0 0 0", "1 5 2 0 3", "2 3 1 1", "3 2 1 2", "4 0 1 3" ],
+              Path, catch(read_stg(Path, _), E, true)),
+    E = error(domain_error(acyclic_precedence, Cycle), _),
+    Cycle = [First|_],
+    last(Cycle, First),
+    msort(Cycle, Sorted),
+    memberchk(Sorted, [[1, 1, 2, 3], [1, 2, 2, 3], [1, 2, 3, 3]]).
+
+test(cycle_message) :-
+    catch(problem_graph(problem([task(a, 1), task(b, 1), task(c, 1)],
+                                [prec(a, b), prec(b, c), prec(c, a)]), _),
+          E, true),
+    E = error(domain_error(acyclic_precedence, [a, b, c, a]), _),
+    error_text(E, Text),
+    contains(Text, "a -> b -> c -> a").
+
+%   The first task is only downstream of the cycle: the cycle is still
+%   found, without it.
+test(cycle_behind) :-
+    catch(problem_graph(problem([task(x, 1), task(a, 1), task(b, 1), task(c, 1)],
+                                [prec(a, b), prec(b, c), prec(c, a), prec(c, x)]), _),
+          E, true),
+    E = error(domain_error(acyclic_precedence, Cycle), _),
+    Cycle == [c, a, b, c].
+
+:- end_tests(read_stg).
+
+:- begin_tests(problem_graph).
+
+test(topological_renumbering) :-
+    problem_graph(problem([task(c, 1), task(b, 2), task(a, 3)],
+                          [prec(a, b), prec(b, c)]), G),
+    findall(N, graph_task(G, _, N, _), Names),
+    Names == [a, b, c].
+
+test(duplicate, [error(permission_error(create, task, a))]) :-
+    problem_graph(problem([task(a, 1), task(a, 2)], []), _).
+
+test(unknown_task, [error(existence_error(task, z))]) :-
+    problem_graph(problem([task(a, 1)], [prec(a, z)]), _).
+
+test(negative_time, [error(type_error(nonneg, -1))]) :-
+    problem_graph(problem([task(a, -1)], []), _).
+
+test(bad_task, [error(type_error(task, foo))]) :-
+    problem_graph(problem([foo], []), _).
+
+:- end_tests(problem_graph).
+
+:- begin_tests(read_schedule_in).
+
+schedule_in([ "% the book's layout",
+              "[a, b, c, d].",
+              "[c, d].",
+              "2.",
+              "100.",
+              "[10-[a, b], 25-[c], 5-[d]].",
+              "(a, c)",
+              "(b, c).",
+              "",
+              "(c, d)" ]).
+
+test(read) :-
+    schedule_in(Lines),
+    with_file(Lines, Path, read_schedule_in(Path, Problem, P)),
+    P == 2,
+    Problem == problem([task(a, 10), task(b, 10), task(c, 25), task(d, 5)],
+                       [prec(a, c), prec(b, c), prec(c, d)]).
+
+in_error(Lines, Line, Reason) :-
+    with_file(Lines, Path, catch(read_schedule_in(Path, _, _), E, true)),
+    E = error(syntax_error(task_graph(Reason)), file(Path, Line, _, _)).
+
+test(unknown_task_in_pair) :-
+    schedule_in(L0),
+    append(L0, ["(d, e)"], Lines),
+    in_error(Lines, 11, unknown_task(e)).
+
+test(task_without_class) :-
+    schedule_in(L0),
+    nth1(6, L0, _, Rest),
+    nth1(6, Lines, "[10-[a, b], 25-[c]].", Rest),
+    in_error(Lines, 6, no_class(d)).
+
+test(dependent_mismatch) :-
+    schedule_in(L0),
+    nth1(3, L0, _, Rest),
+    nth1(3, Lines, "[c].", Rest),
+    in_error(Lines, 3, dependent_tasks([c], [c, d])).
+
+test(bad_processors) :-
+    schedule_in(L0),
+    nth1(4, L0, _, Rest),
+    nth1(4, Lines, "two.", Rest),
+    in_error(Lines, 4, expected(processors, two)).
+
+test(short) :-
+    in_error([ "[a].", "[]." ], 2, missing_header_lines).
+
+test(cycle) :-
+    with_file([ "[a, b].", "[a, b].", "1.", "0.", "[1-[a, b]].", "(a, b)", "(b, a)" ],
+              Path, catch(read_schedule_in(Path, _, _), E, true)),
+    E = error(domain_error(acyclic_precedence, Cycle), _),
+    memberchk(Cycle, [[a, b, a], [b, a, b]]).
+
+:- end_tests(read_schedule_in).
