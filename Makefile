@@ -41,7 +41,7 @@ deps:
 	@sh .ci/install-deps
 
 demo: deps all
-	$(PLRUN) examples/kinematics_tour.pl
+	$(PLRUN) examples/sorting_cell.pl
 
 # Each stage appends "N passed, N failed" to out/test/summary; the last
 # line sums them.

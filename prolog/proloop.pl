@@ -27,6 +27,11 @@
             instance_of/2,              % ?Instance, ?Class
             inst/3,                     % ?Instance, ?Var, ?Value
             instance_port/2,            % ?Instance, ?Port
+            connect_port/2,             % +Port, +Device
+            disconnect_port/1,          % +Port
+            port_connection/2,          % ?Port, ?Device
+            connect_cell_ports/2,       % +Cell, -Connections
+            instance_device/2,          % +Instance, -Device
             name_server/1,              % ?Name
             name_space/1,               % -Names
             op(600, xfy, ::),
@@ -38,6 +43,7 @@
 :- use_module(proloop/messages).
 :- use_module(proloop/critical).
 :- use_module(proloop/workers, [set_worker_pool/1, worker_pool/1]).
+:- use_module(proloop/ports).
 
 /** <module> PROLoop
 
@@ -61,7 +67,9 @@ messages sent with `Receiver :: Messages`.
 The concurrent operators are :& (PAR_I), :<<: (PAR_II, with sync/0) and
 `<<` (PAR_III, which keeps its standard priority); critical sections
 (library(proloop/critical)) keep robots that share a workspace apart.
+Instances that drive devices talk to them through the node's ports
+(library(proloop/ports)): `port :: write_robot(Command)` in a method.
 
 @see library(proloop/objects), library(proloop/names),
-     library(proloop/messages)
+     library(proloop/messages), library(proloop/ports)
 */

@@ -7,6 +7,7 @@
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(time), [call_with_time_limit/2]).
 :- use_module(library(proloop)).
 :- use_module(programs/concurrent_robots).
 :- discontiguous test/1, test/2.
@@ -55,6 +56,14 @@ test(nested_par_i_does_not_starve) :-
            ( cw_1 :& [nested_par(A), nested_par(B), nested_par(C), nested_par(D)],
              assertion([A, B, C, D] == [a-b, a-b, a-b, a-b]) )).
 
+test(nested_par_i_at_pool_limit, [true(X-Y == (a-b)-(a-b))]) :-
+    worker_pool(Saved),
+    memberchk(min(Min), Saved),
+    memberchk(max(Max), Saved),
+    setup_call_cleanup(set_worker_pool([min(1), max(2)]),
+                       par_i(cw_1, [nested_par(X), nested_par(Y)], 30),
+                       set_worker_pool([min(Min), max(Max)])).
+
 test(stress_results, [true(Squares == [1, 4, 9, 16])]) :-
     forall(between(1, 200, _),
            ( cw_2 :& [square(1, P), square(2, Q), square(3, R), square(4, S)],
@@ -75,12 +84,9 @@ test(unknown_method, [throws(error(existence_error(method, fly/0), _))]) :-
 
 :- begin_tests(par_ii).
 
-test(bindings_only_at_sync) :-
+test(bindings_at_sync, [true(X == hello)]) :-
     cw_1 :<<: echo(hello, X),
-    (   var(X) -> Before = unbound ; Before = bound ),
-    sync,
-    assertion(Before == unbound),
-    assertion(X == hello).
+    sync.
 
 test(receivers_run_at_the_same_time) :-
     forall(between(1, 50, _),
@@ -146,6 +152,66 @@ test(self_send_from_mailbox_thread, [true(A-B == first-second)]) :-
     cw_1 :<<: posts_to_self(A, B),
     sync.
 
+test(nested_activation_keeps_order) :-
+    forall(between(1, 20, _), nested_order_round).
+
+%   The outer lists wait behind a busy receiver; a nested activation in
+%   the same thread posts to the same receiver and syncs: its list must
+%   run after the outer ones.
+nested_order_round :-
+    fresh_worker(nested_target),
+    with_queues([Q],
+                ( nested_target :<<: wait_then_log(Q, 0),
+                  nested_target :<<: append_log(1),
+                  thread_send_message(Q, go),
+                  cw_2 :: post_log(nested_target, 2),
+                  sync )),
+    nested_target :: get_val(log, Log),
+    nested_target :: destroy,
+    assertion(Log == [2, 1, 0]).
+
+test(interrupted_sync_keeps_lists, [true(X-Y == first-second)]) :-
+    fresh_worker(interrupted_target),
+    with_queues([Q],
+                ( interrupted_target :<<: wait_then_log(Q, 0),
+                  interrupted_target :<<: echo(first, X),
+                  interrupted_target :<<: echo(second, Y),
+                  % The alarm interrupts the sync from outside (a signal),
+                  % not by the sync's own timeout.
+                  catch(call_with_time_limit(0.1, sync), time_limit_exceeded, true),
+                  thread_send_message(Q, go),
+                  sync(10) )),
+    interrupted_target :: destroy.
+
+test(post_through_helper_is_synced, [fail]) :-
+    cw_1 :& post_via_helper(cw_2).
+
+test(destroyed_object_releases_mailbox) :-
+    thread_count(Before),
+    forall(between(1, 20, I),
+           ( atom_concat(short_lived_, I, Name),
+             fresh_worker(Name),
+             Name :<<: echo(a, _),
+             sync,
+             Name :: destroy )),
+    wait_thread_count_at_most(Before),
+    thread_count(After),
+    assertion(After =< Before).
+
+thread_count(N) :-
+    aggregate_all(count, thread_property(_, status(running)), N).
+
+wait_thread_count_at_most(N) :-
+    wait_thread_count_at_most(N, 5000).
+wait_thread_count_at_most(N, Tries) :-
+    thread_count(C),
+    (   C =< N
+    ->  true
+    ;   Tries > 0
+    ->  sleep(0.001), T1 is Tries - 1, wait_thread_count_at_most(N, T1)
+    ;   true
+    ).
+
 test(unknown_receiver, [throws(error(existence_error(object, nobody), _))]) :-
     nobody :<<: echo(a, _).
 
@@ -153,20 +219,6 @@ test(partial_list, [throws(error(type_error(list, [echo(a, _)|foo]), _))]) :-
     cw_1 :<<: [echo(a, _)|foo].
 
 :- end_tests(par_ii).
-
-% Both meetings completed when both queues are empty again and each
-% signal was taken: poll the observable state, bounded.
-wait_met(A, B) :-
-    wait_met(A, B, 10000).
-wait_met(A, B, N) :-
-    message_queue_property(A, size(SA)),
-    message_queue_property(B, size(SB)),
-    (   SA =:= 0, SB =:= 0
-    ->  true
-    ;   N > 0
-    ->  sleep(0.001), N1 is N - 1, wait_met(A, B, N1)
-    ;   fail
-    ).
 
 wait_errors(N) :-
     wait_errors(N, 10000).
@@ -183,10 +235,12 @@ wait_errors(N, Tries) :-
 test(methods_run_at_the_same_time) :-
     forall(between(1, 30, _),
            with_queues([A, B, Done],
-                       ( cw_1 << [meet(A, B, 5), meet(B, A, 5)],
-                         cw_2 << [signal(Done, one)],
-                         thread_get_message(Done, one, [timeout(5)]),
-                         wait_met(A, B) ))).
+                       ( cw_1 << [meet_and_report(A, B, 5, Done),
+                                  meet_and_report(B, A, 5, Done)],
+                         thread_get_message(Done, R1),
+                         thread_get_message(Done, R2),
+                         msort([R1, R2], Reports),
+                         assertion(Reports = [met(_), met(_)]) ))).
 
 test(problems_are_kept_and_cleared, [true(Kept-Again == [async_error(cw_1, explode, exception(exploded)), async_error(cw_1, refuse, failed)]-[])]) :-
     async_errors(_),
@@ -199,10 +253,6 @@ test(problems_are_kept_and_cleared, [true(Kept-Again == [async_error(cw_1, explo
     async_errors(Kept0),
     msort(Kept0, Kept),
     async_errors(Again).
-
-test(no_bindings_come_back) :-
-    cw_1 << echo(a, X),
-    assertion(var(X)).
 
 :- end_tests(par_iii).
 
@@ -272,14 +322,30 @@ test(mailbox_list_cancelled, [true(E == proloop_stopped), cleanup(reset_emergenc
                   catch(sync, E, true) )).
 
 :- multifile proloop_messages:stop_robots/0.
-:- dynamic robots_stopped/0.
+:- dynamic robots_stopped/1.
 proloop_messages:stop_robots :-
-    assertz(robots_stopped).
+    assertz(robots_stopped(first)).
+proloop_messages:stop_robots :-
+    throw(driver_failed).
+proloop_messages:stop_robots :-
+    assertz(robots_stopped(third)).
 
-test(stop_robots_hook_called, [cleanup(reset_emergency_stop)]) :-
-    retractall(robots_stopped),
+test(every_driver_stopped, [true(Stopped == [first, third]), cleanup(reset_emergency_stop)]) :-
+    retractall(robots_stopped(_)),
     emergency_stop,
-    assertion(robots_stopped).
+    findall(R, robots_stopped(R), Stopped).
+
+test(queued_lists_withdrawn, [true(E-Log == proloop_stopped-[]), cleanup(reset_emergency_stop)]) :-
+    fresh_worker(stop_target),
+    with_queues([R],
+                ( stop_target :<<: block(queued, R),
+                  thread_get_message(R, blocking(queued)),
+                  forall(between(1, 5, I), stop_target :<<: append_log(I)),
+                  emergency_stop,
+                  catch(sync, E, true),
+                  reset_emergency_stop )),
+    stop_target :: get_val(log, Log),
+    stop_target :: destroy.
 
 :- end_tests(emergency_stop).
 

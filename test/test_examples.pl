@@ -46,4 +46,22 @@ test(two_robots_shared_space) :-
 test(schedule_examples) :-
     runs_and_prints('schedule_examples.pl', ["Wrote"]).
 
+test(simple_cell) :-
+    runs_and_prints('simple_cell.pl',
+                    ["Table holds [w1,w2,w3] (model) and [w1,w2,w3] (cell)",
+                     "All workpieces moved"]).
+
+test(sorting_cell) :-
+    runs_and_prints('sorting_cell.pl',
+                    ["p1 read A", "p6 into bin_b", "sorted:     6 of 6",
+                     "collisions: 0", "misplaced:  []",
+                     "waits for the buffer_zone section: feeder 0, sorter 6",
+                     "All workpieces sorted, no collision",
+                     "Wrote out/sorting_cell.svg"]).
+
+test(collision_without_sections) :-
+    runs_and_prints('collision_without_sections.pl',
+                    ["error state 1 (collision)", "Collision at",
+                     "Collision detected, as expected"]).
+
 :- end_tests(examples).

@@ -257,6 +257,7 @@ exclusive(Self, Goal) :-
 %   thread stops at its next message.
 
 :- multifile stop_robots/0.
+:- dynamic stop_robots/0.
 
 emergency_stop :-
     with_mutex(proloop_emergency,
@@ -266,9 +267,16 @@ emergency_stop :-
                    stop_dispatch
                )),
     print_message(warning, proloop(emergency_stop)),
-    forall(catch(stop_robots, Error, (print_message(error, Error), fail)), true),
     cancel_all_jobs(proloop_stopped),
-    cancel_all_mailboxes(proloop_stopped).
+    cancel_all_mailboxes(proloop_stopped),
+    stop_every_robot.
+
+%   Each driver's clause runs on its own: one that raises must not keep
+%   the others from stopping their robots.
+
+stop_every_robot :-
+    forall(clause(stop_robots, Body),
+           catch(Body, Error, print_message(error, Error))).
 
 %!  reset_emergency_stop is det.
 %

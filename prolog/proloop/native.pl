@@ -3,7 +3,24 @@
             rvm1_backward_all_native/2,  % +Pose, -Solutions
             rvm1_backward_batch_native/2,% +Poses, -Solutions
             rvm1_geometry_native/1,      % -Geometry
-            rvm1_set_geometry_native/1   % +Geometry
+            rvm1_set_geometry_native/1,  % +Geometry
+            cell_open_native/5,          % +Lines, +Factor, +Seed, +Trace, -Id
+            cell_close_native/1,         % +Id
+            cell_arms_native/2,          % +Id, -Text
+            cell_command_native/4,       % +Id, +Arm, +Command, -Reply
+            cell_attach_native/1,        % +Id
+            cell_detach_native/1,        % +Id
+            cell_time_native/2,          % +Id, -Seconds
+            cell_wait_native/2,          % +Id, +Seconds
+            cell_events_native/3,        % +Id, +From, -Text
+            cell_read_barcode_native/3,  % +Id, +Reader, -Text
+            cell_reader_faults_native/3, % +Id, +Reader, +Setting
+            cell_workpieces_native/2,    % +Id, -Text
+            cell_add_workpiece_native/2, % +Id, +Line
+            cell_set_conveyor_native/3,  % +Id, +Conveyor, +Speed
+            cell_conveyor_native/3,      % +Id, +Conveyor, -Speed
+            cell_svg_native/3,           % +Id, +Kind, -Text
+            cell_arm_state_native/3      % +Id, +Arm, -Text
           ]).
 
 /** <module> The native part of PROLoop

@@ -18,6 +18,7 @@
 :- use_module(library(occurs), [sub_term/2]).
 :- use_module(names).
 :- use_module(dispatch).
+:- use_module(mailbox, [close_mailbox/1]).
 
 :- op(600, xfy, ::).
 
@@ -194,6 +195,7 @@ destroy_instance(Name) :-
                unregister_name(Name, tear_down_instance(Name))).
 
 tear_down_instance(Name) :-
+    close_mailbox(Name),
     unbind_receiver(Name),
     retractall(ivar(Name, _, _)),
     retractall(port(Name, _)).
@@ -506,8 +508,9 @@ replace_self(Term, Self, Replaced) :-
 replace_self_(Self, Term, Replaced) :-
     replace_self(Term, Self, Replaced).
 
-% Rewrites the goals of a method body: get_val/2, set_val/2 and
-% super :: Messages need self and the class, which only the method knows.
+% Rewrites the goals of a method body: get_val/2, set_val/2,
+% super :: Messages and port :: Messages need self and the class, which
+% only the method knows.
 % Arguments of meta-predicates are goals too.
 method_body(Goal, _, _, _, Goal) :-
     var(Goal),
@@ -527,6 +530,10 @@ method_body(exclusive(Goal), Self, Father, Module,
 method_body(Receiver :: Messages, Self, Father, _,
             proloop_objects:send_super(Father, Messages, Self)) :-
     Receiver == super,
+    !.
+method_body(Receiver :: Messages, Self, _, _,
+            proloop_ports:port_send(Self, Messages)) :-
+    Receiver == port,
     !.
 method_body(Goal, Self, Father, Module, Expanded) :-
     callable(Goal),
@@ -568,15 +575,21 @@ meta_argument(_, _, _, _, Argument, Argument).
 
 :- multifile prolog:message//1.
 
-prolog:message(error(Formal, class_declaration(Class))) -->
+% Each clause first checks the context it is for: an error whose context
+% is unbound must not be taken for a declaration error.
+prolog:message(error(Formal, Context)) -->
+    { nonvar(Context) },
+    declaration_message(Formal, Context).
+
+declaration_message(Formal, class_declaration(Class)) -->
     [ 'class ~q: '-[Class] ],
     declaration_problem(Formal).
-prolog:message(error(permission_error(create, class, Class),
-                     class_declaration(Class, File:Line))) -->
+declaration_message(permission_error(create, class, Class),
+                    class_declaration(Class, File:Line)) -->
     [ 'class ~q is declared already, at ~w:~d'-[Class, File, Line] ].
-prolog:message(error(permission_error(inherit_from, class, Father), class_cycle(Class))) -->
+declaration_message(permission_error(inherit_from, class, Father), class_cycle(Class)) -->
     [ 'class ~q cannot inherit from ~q: that makes a cycle'-[Class, Father] ].
-prolog:message(error(Formal, method_declaration(Head))) -->
+declaration_message(Formal, method_declaration(Head)) -->
     [ 'method ~q: '-[Head] ],
     method_problem(Formal).
 

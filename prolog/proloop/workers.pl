@@ -10,6 +10,7 @@
 :- use_module(library(apply)).
 :- use_module(library(option)).
 :- use_module(deadline).
+:- use_module(mailbox, [sync_activation/1]).
 
 /** <module> The worker pool of PROLoop
 
@@ -33,6 +34,8 @@ in its worker, so that its cleanup handlers run.
 
 :- dynamic
     worker_/1,                          % Thread
+    queued_job_/3,                      % JobId, Client, Job
+    cancelled_/2,                       % JobId, Reason
     pool_setting_/2.                    % Name, Value
 
 % The flags proloop_workers and proloop_busy count the workers alive and
@@ -83,7 +86,11 @@ check_pool_option(Option) :-
     ;   Option = max(N)
     ->  must_be(positive_integer, N)
     ;   Option = idle(S)
-    ->  must_be(number, S)
+    ->  must_be(number, S),
+        (   S > 0
+        ->  true
+        ;   domain_error(positive_seconds, S)
+        )
     ;   domain_error(worker_pool_option, Option)
     ).
 
@@ -143,8 +150,11 @@ start_worker(Queue) :-
 worker_loop(Queue) :-
     nb_setval('$proloop_job', none),
     setting(idle, Idle),
-    (   thread_get_message(Queue, job(Id, Client, Job), [timeout(Idle)])
-    ->  run_job(Id, Client, Job),
+    (   thread_get_message(Queue, job(Id), [timeout(Idle)])
+    ->  (   retract(queued_job_(Id, Client, Job))
+        ->  run_job(Id, Client, Job)
+        ;   true                        % withdrawn, or run by its client
+        ),
         worker_loop(Queue)
     ;   retire_or_continue(Queue)
     ).
@@ -173,13 +183,20 @@ run_job(Id, Client, Template-Goal) :-
     setup_call_cleanup(
         ( flag(proloop_busy, B, B + 1),
           nb_setval('$proloop_job', Id) ),
-        job_result(Goal, Template, Result),
+        (   retract(cancelled_(Id, Reason))
+        ->  Result = exception(Reason)
+        ;   job_result(Goal, Template, Result)
+        ),
         ( nb_setval('$proloop_job', none),
+          retractall(cancelled_(Id, _)),
           flag(proloop_busy, B1, B1 - 1) )),
     reply(Client, Id, Result).
 
+%   Every job is an activation of its own: PAR_II lists it posts are
+%   synced before it ends, so none is left behind for the next job.
+
 job_result(Goal, Template, Result) :-
-    catch(( call(Goal) -> Result = true(Template) ; Result = failed ),
+    catch(( sync_activation(Goal) -> Result = true(Template) ; Result = failed ),
           Error,
           Result = exception(Error)).
 
@@ -206,54 +223,101 @@ run_concurrently(Jobs, Timeout) :-
         true,
         collect(Ids, Queue, Deadline, [], Results),
         Catcher,
-        cancel_unfinished(Catcher, Ids, Queue)),
+        cancel_unfinished(Catcher, Ids)),
     outcome(Jobs, Ids, Results).
 
 submit(Queue, Client, Template-Goal, Id) :-
     flag(proloop_job, Id, Id + 1),
     ensure_worker(Queue),
-    thread_send_message(Queue, job(Id, Client, Template-Goal)).
+    assertz(queued_job_(Id, Client, Template-Goal)),
+    thread_send_message(Queue, job(Id)).
 
 %   collect(+Pending, +Queue, +Deadline, +Results0, -Results): waits for
 %   the replies of Pending; at the first failure or exception the others
-%   are cancelled and only their replies are awaited.
+%   are cancelled and their replies awaited for a grace period at most.
 
 collect([], _, _, Results, Results) :- !.
 collect(Pending, Queue, Deadline, Results0, Results) :-
-    (   receive_done(Pending, Deadline, Id, Result)
+    (   receive_done(Pending, Queue, Deadline, Id, Result)
     ->  selectchk(Id, Pending, Pending1),
         Results1 = [Id-Result|Results0],
         (   Result = true(_)
         ->  collect(Pending1, Queue, Deadline, Results1, Results)
-        ;   cancel_jobs(Pending1, Queue, proloop_cancelled),
-            collect(Pending1, Queue, infinite, Results1, Results)
+        ;   cancel_jobs(Pending1, proloop_cancelled),
+            grace_deadline(Grace),
+            collect_cancelled(Pending1, Queue, Grace, Results1, Results)
         )
-    ;   cancel_jobs(Pending, Queue, time_limit_exceeded),
-        collect(Pending, Queue, infinite, [timeout-exception(time_limit_exceeded)|Results0], Results)
+    ;   cancel_jobs(Pending, time_limit_exceeded),
+        grace_deadline(Grace),
+        collect_cancelled(Pending, Queue, Grace,
+                          [timeout-exception(time_limit_exceeded)|Results0], Results)
     ).
 
+%   Cancelled jobs are given a grace period to run their cleanup; one that
+%   ignores its cancellation does not keep the caller beyond it.
+
+grace_deadline(Deadline) :-
+    deadline(2, Deadline).
+
+collect_cancelled([], _, _, Results, Results) :- !.
+collect_cancelled(Pending, Queue, Grace, Results0, Results) :-
+    (   receive_done(Pending, Queue, Grace, Id, Result)
+    ->  selectchk(Id, Pending, Pending1),
+        collect_cancelled(Pending1, Queue, Grace, [Id-Result|Results0], Results)
+    ;   Results = Results0
+    ).
+
+%   receive_done(+Pending, +Queue, +Deadline, -Id, -Result) waits for the
+%   reply of one pending job.  While it waits, the caller runs its own
+%   jobs that no worker has taken yet: a pool whose workers all wait (for
+%   each other, or for a job queued behind them) still makes progress.
 %   A reply for a job not pending is a late answer to a call that was
 %   cancelled and has gone: it is dropped.
 
-receive_done(Pending, Deadline, Id, Result) :-
-    deadline_wait_options(Deadline, Options),
+receive_done(Pending, Queue, Deadline, Id, Result) :-
     thread_self(Me),
-    thread_get_message(Me, '$proloop_done'(Id0, Result0), Options),
-    (   memberchk(Id0, Pending)
-    ->  Id = Id0,
-        Result = Result0
-    ;   receive_done(Pending, Deadline, Id, Result)
+    help_interval(Deadline, Options, Final),
+    (   thread_get_message(Me, '$proloop_done'(Id0, Result0), Options)
+    ->  (   memberchk(Id0, Pending)
+        ->  Id = Id0,
+            Result = Result0
+        ;   receive_done(Pending, Queue, Deadline, Id, Result)
+        )
+    ;   Final == false,
+        (   member(Own, Pending),
+            retract(queued_job_(Own, Me, Job))
+        ->  run_job(Own, Me, Job)
+        ;   true
+        ),
+        receive_done(Pending, Queue, Deadline, Id, Result)
+    ).
+
+%   The caller looks for work of its own every 20 ms, short of the
+%   deadline.
+
+help_interval(Deadline, [deadline(Wake)], Final) :-
+    get_time(Now),
+    Wake0 is Now + 0.02,
+    (   Deadline == infinite
+    ->  Wake = Wake0,
+        Final = false
+    ;   Wake0 < Deadline
+    ->  Wake = Wake0,
+        Final = false
+    ;   Wake = Deadline,
+        Final = true
     ).
 
 %   Cancelling: a job still queued is withdrawn, and answered here as
 %   cancelled; a running job gets the exception in its worker.
 
-cancel_jobs(Ids, Queue, Reason) :-
+cancel_jobs(Ids, Reason) :-
     thread_self(Me),
     forall(member(Id, Ids),
-           (   thread_get_message(Queue, job(Id, _, _), [timeout(0)])
+           (   retract(queued_job_(Id, _, _))
            ->  thread_send_message(Me, '$proloop_done'(Id, exception(Reason)))
-           ;   signal_workers(cancel_if_running(Id, Reason))
+           ;   assertz(cancelled_(Id, Reason)),
+               signal_workers(cancel_if_running(Id, Reason))
            )).
 
 %   Which worker runs a job is known only to that worker, so all are
@@ -273,9 +337,9 @@ cancel_if_running(Id, Reason) :-
 %   cancelled and their replies drained, so nothing keeps running for a
 %   caller that is gone.
 
-cancel_unfinished(exit, _, _) :- !.
-cancel_unfinished(_, Ids, Queue) :-
-    cancel_jobs(Ids, Queue, proloop_cancelled),
+cancel_unfinished(exit, _) :- !.
+cancel_unfinished(_, Ids) :-
+    cancel_jobs(Ids, proloop_cancelled),
     thread_self(Me),
     forall(member(Id, Ids),
            ignore(thread_get_message(Me, '$proloop_done'(Id, _), [timeout(0)]))).
@@ -313,7 +377,8 @@ run_detached(Description, Goal) :-
     job_queue(Queue),
     flag(proloop_job, Id, Id + 1),
     ensure_worker(Queue),
-    thread_send_message(Queue, job(Id, none, Description-detached(Description, Goal))).
+    assertz(queued_job_(Id, none, Description-detached(Description, Goal))),
+    thread_send_message(Queue, job(Id)).
 
 :- multifile detached_problem/2.
 
@@ -334,10 +399,12 @@ report_detached(Description, Problem) :-
 %   raises Reason in every running job.
 
 cancel_all_jobs(Reason) :-
-    job_queue(Queue),
-    forall(thread_get_message(Queue, job(Id, Client, _), [timeout(0)]),
-           reply(Client, Id, exception(Reason))),
+    withdraw_jobs(Reason),
     signal_workers(cancel_running(Reason)).
+
+withdraw_jobs(Reason) :-
+    forall(retract(queued_job_(Id, Client, _)),
+           reply(Client, Id, exception(Reason))).
 
 cancel_running(Reason) :-
     (   nb_current('$proloop_job', Id),

@@ -64,6 +64,25 @@ method(busy_sum(N, S)) :-
     sum_list(L, S).
 method(signal(Queue, Term)) :-
     thread_send_message(Queue, Term).
+% As meet/3, then reports to Done whether the meeting happened.
+method(meet_and_report(Mine, Other, Seconds, Done)) :-
+    (   self :: meet(Mine, Other, Seconds)
+    ->  thread_send_message(Done, met(Mine))
+    ;   thread_send_message(Done, missed(Mine))
+    ).
+% Waits for go on Queue, then appends Entry to the log.
+method(wait_then_log(Queue, Entry)) :-
+    thread_get_message(Queue, go),
+    self :: append_log(Entry).
+% Posts through a helper predicate: the body shows no :<<: send.
+method(post_via_helper(Receiver)) :-
+    helper_post(Receiver).
+% Posts to Receiver from a nested activation and syncs there.
+method(post_log(Receiver, Entry)) :-
+    Receiver :<<: append_log(Entry).
+
+helper_post(Receiver) :-
+    Receiver :<<: refuse.
 
 :- worker :: create(cw_1, none).
 :- worker :: create(cw_2, none).

@@ -6,6 +6,8 @@
 //! `library(proloop/native)`, which registers the predicates in module
 //! `proloop_native`.
 
+mod cell;
+mod cell_text;
 mod kinematics;
 mod terms;
 
@@ -13,4 +15,5 @@ mod terms;
 #[no_mangle]
 pub extern "C" fn install() {
     kinematics::register();
+    cell::register();
 }

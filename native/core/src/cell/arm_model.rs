@@ -1,0 +1,262 @@
+//! The arm model read from a URDF file: a serial chain of five revolute
+//! joints (waist, shoulder, elbow, pitch, roll) with the links' collision
+//! shapes, the joints' limits and top speeds, and the tool centre point.
+//!
+//! The model is in the cell's units (mm, degrees); the URDF is in metres and
+//! radians. Its joint origins also give the lengths of the closed-form
+//! transformation, so the controller's targets and the collision bodies can
+//! never disagree.
+
+use crate::kinematics::{Geometry, JointRange, JOINT_NAMES};
+use rapier3d::glamx::{EulerRot, Quat, Vec3};
+use rapier3d::math::Pose;
+use std::fmt;
+
+/// The shipped RV-M1 model.
+pub const RV_M1_URDF: &str = include_str!("../../data/rv_m1.urdf");
+
+/// A collision shape in its link's frame, lengths in mm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinkShape {
+    Cuboid {
+        half_extents: [f32; 3],
+    },
+    /// Axis along the shape's local z, as in URDF.
+    Capsule {
+        half_length: f32,
+        radius: f32,
+    },
+    Cylinder {
+        half_length: f32,
+        radius: f32,
+    },
+    Sphere {
+        radius: f32,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkModel {
+    pub name: String,
+    pub shapes: Vec<(Pose, LinkShape)>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointModel {
+    /// The joint frame relative to its parent link at angle 0 (mm).
+    pub origin: Pose,
+    pub axis: Vec3,
+    pub range: JointRange,
+    /// Top speed in degrees per second.
+    pub speed: f64,
+}
+
+/// Link 0 is the base; joint `i` moves link `i + 1`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmModel {
+    pub links: Vec<LinkModel>,
+    pub joints: [JointModel; 5],
+    /// The tool centre point in the last link's frame (mm).
+    pub tool: Pose,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError(pub String);
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "arm model: {}", self.0)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+const METRE: f64 = 1000.0;
+
+fn pose_from_urdf(origin: &urdf_rs::Pose) -> Pose {
+    let [x, y, z] = origin.xyz.0.map(|v| (v * METRE) as f32);
+    let [roll, pitch, yaw] = origin.rpy.0.map(|v| v as f32);
+    Pose::from_parts(Vec3::new(x, y, z), Quat::from_euler(EulerRot::ZYX, yaw, pitch, roll))
+}
+
+fn shape_from_urdf(geometry: &urdf_rs::Geometry) -> Result<LinkShape, ModelError> {
+    let mm = |v: f64| (v * METRE) as f32;
+    Ok(match geometry {
+        urdf_rs::Geometry::Box { size } => LinkShape::Cuboid { half_extents: size.0.map(|v| mm(v) / 2.0) },
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            LinkShape::Capsule { half_length: mm(*length) / 2.0, radius: mm(*radius) }
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            LinkShape::Cylinder { half_length: mm(*length) / 2.0, radius: mm(*radius) }
+        }
+        urdf_rs::Geometry::Sphere { radius } => LinkShape::Sphere { radius: mm(*radius) },
+        urdf_rs::Geometry::Mesh { filename, .. } => {
+            return Err(ModelError(format!(
+                "mesh {filename:?}: only boxes, capsules, cylinders and spheres are supported"
+            )))
+        }
+    })
+}
+
+impl ArmModel {
+    /// The shipped RV-M1.
+    pub fn rv_m1() -> Result<ArmModel, ModelError> {
+        ArmModel::from_urdf_text(RV_M1_URDF)
+    }
+
+    pub fn from_urdf_file(path: &std::path::Path) -> Result<ArmModel, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError(format!("{}: {e}", path.display())))?;
+        ArmModel::from_urdf_text(&text)
+    }
+
+    pub fn from_urdf_text(text: &str) -> Result<ArmModel, ModelError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError(e.to_string()))?;
+        ArmModel::from_robot(&robot)
+    }
+
+    /// Follows the chain of the joints named in [`JOINT_NAMES`], each the
+    /// child of the one before, and an optional fixed joint to the tool point.
+    fn from_robot(robot: &urdf_rs::Robot) -> Result<ArmModel, ModelError> {
+        let link = |name: &str| -> Result<LinkModel, ModelError> {
+            let urdf_link =
+                robot.links.iter().find(|l| l.name == name).ok_or_else(|| ModelError(format!("no link {name:?}")))?;
+            let shapes = urdf_link
+                .collision
+                .iter()
+                .map(|c| Ok((pose_from_urdf(&c.origin), shape_from_urdf(&c.geometry)?)))
+                .collect::<Result<Vec<_>, ModelError>>()?;
+            Ok(LinkModel { name: name.to_string(), shapes })
+        };
+        let mut joints = Vec::with_capacity(5);
+        let mut links = Vec::with_capacity(6);
+        let mut parent: Option<String> = None;
+        for name in JOINT_NAMES {
+            let joint =
+                robot.joints.iter().find(|j| j.name == name).ok_or_else(|| ModelError(format!("no joint {name:?}")))?;
+            if joint.joint_type != urdf_rs::JointType::Revolute {
+                return Err(ModelError(format!("joint {name:?} must be revolute")));
+            }
+            match &parent {
+                None => links.push(link(&joint.parent.link)?),
+                Some(previous) if *previous == joint.parent.link => {}
+                Some(previous) => {
+                    return Err(ModelError(format!("joint {name:?} must follow link {previous:?}")));
+                }
+            }
+            let axis = Vec3::from_array(joint.axis.xyz.0.map(|v| v as f32));
+            if axis.length() < 1e-6 {
+                return Err(ModelError(format!("joint {name:?} has no axis")));
+            }
+            let (lower, upper) = (joint.limit.lower.to_degrees(), joint.limit.upper.to_degrees());
+            let speed = joint.limit.velocity.to_degrees();
+            if !(lower <= upper && speed > 0.0 && speed.is_finite()) {
+                return Err(ModelError(format!("joint {name:?} needs limits lower <= upper and a positive velocity")));
+            }
+            joints.push(JointModel {
+                origin: pose_from_urdf(&joint.origin),
+                axis: axis.normalize(),
+                range: JointRange::new(lower, upper),
+                speed,
+            });
+            links.push(link(&joint.child.link)?);
+            parent = Some(joint.child.link.clone());
+        }
+        let last = parent.unwrap_or_default();
+        let tool = robot
+            .joints
+            .iter()
+            .find(|j| j.parent.link == last && j.joint_type == urdf_rs::JointType::Fixed)
+            .map(|j| pose_from_urdf(&j.origin))
+            .unwrap_or(Pose::IDENTITY);
+        let joints: [JointModel; 5] = joints.try_into().map_err(|_| ModelError("needs five joints".into()))?;
+        Ok(ArmModel { links, joints, tool })
+    }
+
+    /// The lengths and ranges of the closed-form transformation. The joint
+    /// origins of the shipped model lie on the arm plane's x axis (and the
+    /// shoulder on the waist axis), which that transformation assumes.
+    pub fn geometry(&self) -> Geometry {
+        let length = |pose: &Pose| pose.translation.length() as f64;
+        let rounded = |mm: f64| (mm * 1e6).round() / 1e6; // f32 noise of a URDF in metres
+        let waist = self.joints[0].origin.translation + self.joints[1].origin.translation;
+        Geometry {
+            shoulder_height: rounded(waist.z as f64),
+            upper_arm: rounded(length(&self.joints[2].origin)),
+            forearm: rounded(length(&self.joints[3].origin)),
+            wrist_to_flange: rounded(length(&self.joints[4].origin)),
+            tool_length: rounded(length(&self.tool)),
+            limits: self.joints.map(|j| j.range),
+        }
+    }
+
+    pub fn speeds(&self) -> [f64; 5] {
+        self.joints.map(|j| j.speed)
+    }
+
+    /// The pose of every link (base first) and of the tool centre point for
+    /// joint angles in degrees, given the pose of the base.
+    pub fn link_poses(&self, base: Pose, angles: &[f64; 5]) -> (Vec<Pose>, Pose) {
+        let mut poses = Vec::with_capacity(self.links.len());
+        poses.push(base);
+        let mut frame = base;
+        for (joint, angle) in self.joints.iter().zip(angles) {
+            let turn = Quat::from_axis_angle(joint.axis, angle.to_radians() as f32);
+            frame = frame * joint.origin * Pose::from_rotation(turn);
+            poses.push(frame);
+        }
+        (poses, frame * self.tool)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::{forward, Joints};
+
+    #[test]
+    fn shipped_model_matches_the_default_geometry() {
+        let model = ArmModel::rv_m1().unwrap();
+        let geometry = model.geometry();
+        let default = Geometry::default();
+        assert_eq!(geometry.shoulder_height, default.shoulder_height);
+        assert_eq!(geometry.upper_arm, default.upper_arm);
+        assert_eq!(geometry.forearm, default.forearm);
+        assert_eq!(geometry.wrist_to_flange, default.wrist_to_flange);
+        assert_eq!(geometry.tool_length, default.tool_length);
+        for (a, b) in geometry.limits.iter().zip(default.limits.iter()) {
+            assert!((a.lower - b.lower).abs() < 1e-9 && (a.upper - b.upper).abs() < 1e-9);
+        }
+        assert!((model.speeds()[1] - 72.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn chain_tool_point_agrees_with_the_forward_transformation() {
+        let model = ArmModel::rv_m1().unwrap();
+        let geometry = model.geometry();
+        for angles in
+            [[0.0, 0.0, 0.0, 0.0, 0.0], [30.0, 45.0, -60.0, -20.0, 10.0], [-120.0, 90.0, -110.0, -90.0, 170.0]]
+        {
+            let (_, tool) = model.link_poses(Pose::IDENTITY, &angles);
+            let pose = forward(&geometry, &Joints(angles));
+            let t = tool.translation;
+            assert!((t.x as f64 - pose.x).abs() < 0.01, "{angles:?}: {t:?} vs {pose:?}");
+            assert!((t.y as f64 - pose.y).abs() < 0.01);
+            assert!((t.z as f64 - pose.z).abs() < 0.01);
+        }
+    }
+
+    #[test]
+    fn every_moving_link_has_a_collision_shape() {
+        let model = ArmModel::rv_m1().unwrap();
+        assert_eq!(model.links.len(), 6);
+        assert!(model.links.iter().all(|l| !l.shapes.is_empty()));
+    }
+
+    #[test]
+    fn a_chain_without_the_five_joints_is_refused() {
+        let text = r#"<robot name="x"><link name="a"/><link name="b"/>
+            <joint name="waist" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
+        assert!(ArmModel::from_urdf_text(text).is_err());
+        assert!(ArmModel::from_urdf_text("<robot").is_err());
+    }
+}

@@ -1,0 +1,565 @@
+//! The simulated working cell: RV-M1 arms with their controllers, fixed
+//! equipment, workpieces, conveyors and barcode readers in a Rapier world.
+//!
+//! Simulated time advances in steps of [`STEP`] and only when asked
+//! ([`Cell::step`]): a command that takes time is submitted, then the cell
+//! is stepped until it is done. Everything in a step happens in a fixed
+//! order (arms in description order, then physics, collisions, completions),
+//! so the same sequence of submissions always gives the same events whatever
+//! the pace; [`shared::SharedCell`] adds the threads and the pace.
+
+pub mod arm_model;
+pub mod command;
+pub mod controller;
+pub mod description;
+pub mod events;
+pub mod reader;
+pub mod shared;
+pub mod svg;
+pub mod trajectory;
+pub mod world;
+
+use arm_model::{ArmModel, ModelError};
+use command::Grip;
+use controller::{Action, Controller, HARDWARE_ERROR};
+use description::{Description, DescriptionError};
+use events::{Event, EventKind};
+use reader::{Faults, ReadResult, Reader};
+use std::collections::HashMap;
+use std::fmt;
+use std::io::{LineWriter, Write};
+use std::path::PathBuf;
+use trajectory::Trajectory;
+use world::World;
+pub use world::{WorkpieceState, STEP};
+
+/// Tool paths keep at most this many points per arm.
+const MAX_PATH_POINTS: usize = 50_000;
+/// A tool path records a new point after the tool moved this far (mm).
+const PATH_RESOLUTION: f64 = 2.0;
+
+#[derive(Clone, Debug, Default)]
+pub struct CellOptions {
+    /// Seed of the readers' fault injection.
+    pub seed: u64,
+    /// Write every event to this file as a JSON line.
+    pub trace: Option<PathBuf>,
+}
+
+#[derive(Debug)]
+pub enum CellError {
+    Description(DescriptionError),
+    Model {
+        arm: String,
+        error: ModelError,
+    },
+    Trace(std::io::Error),
+    /// No device of this kind has the name.
+    UnknownDevice {
+        kind: &'static str,
+        name: String,
+    },
+    /// A runtime addition that describes no device.
+    BadDevice(String),
+}
+
+impl fmt::Display for CellError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CellError::Description(error) => error.fmt(f),
+            CellError::Model { arm, error } => write!(f, "{arm}: {error}"),
+            CellError::Trace(error) => write!(f, "trace file: {error}"),
+            CellError::UnknownDevice { kind, name } => write!(f, "no {kind} named {name}"),
+            CellError::BadDevice(reason) => f.write_str(reason),
+        }
+    }
+}
+
+impl std::error::Error for CellError {}
+
+/// What an arm is doing.
+struct Activity {
+    ticket: u64,
+    command: String,
+    start: f64,
+    work: Work,
+}
+
+enum Work {
+    Move { trajectory: Trajectory, grip_after: Option<Grip> },
+    Grip(Grip),
+    Wait(f64),
+}
+
+impl Activity {
+    fn end(&self) -> f64 {
+        self.start
+            + match &self.work {
+                Work::Move { trajectory, .. } => trajectory.duration(),
+                Work::Grip(_) => controller::GRIP_TIME,
+                Work::Wait(seconds) => *seconds,
+            }
+    }
+}
+
+struct Arm {
+    name: String,
+    controller: Controller,
+    activity: Option<Activity>,
+    path: Vec<[f64; 3]>,
+}
+
+/// The answer to a submitted command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Submission {
+    /// Executed at once, with this reply.
+    Done(String),
+    /// Takes time: step until [`Cell::take_reply`] has the ticket's reply.
+    Pending(u64),
+}
+
+pub struct Cell {
+    description: Description,
+    steps: u64,
+    world: World,
+    arms: Vec<Arm>,
+    readers: Vec<Reader>,
+    events: Vec<Event>,
+    trace: Option<LineWriter<std::fs::File>>,
+    next_ticket: u64,
+    replies: HashMap<u64, String>,
+}
+
+impl Cell {
+    pub fn open(description: Description, options: &CellOptions) -> Result<Cell, CellError> {
+        let mut models = Vec::with_capacity(description.arms.len());
+        for arm in &description.arms {
+            let model = match &arm.urdf {
+                Some(path) => ArmModel::from_urdf_file(path),
+                None => ArmModel::rv_m1(),
+            };
+            models.push(model.map_err(|error| CellError::Model { arm: arm.name.clone(), error })?);
+        }
+        let arms = description
+            .arms
+            .iter()
+            .zip(&models)
+            .map(|(spec, model)| Arm {
+                name: spec.name.clone(),
+                controller: Controller::new(model.geometry(), model.speeds()),
+                activity: None,
+                path: Vec::new(),
+            })
+            .collect();
+        let readers = description
+            .readers
+            .iter()
+            .enumerate()
+            .map(|(index, spec)| Reader::new(spec.name.clone(), spec.field, options.seed.wrapping_add(index as u64)))
+            .collect();
+        let trace = match &options.trace {
+            Some(path) => Some(LineWriter::new(std::fs::File::create(path).map_err(CellError::Trace)?)),
+            None => None,
+        };
+        let world = World::new(&description, models);
+        let mut cell = Cell {
+            description,
+            steps: 0,
+            world,
+            arms,
+            readers,
+            events: Vec::new(),
+            trace,
+            next_ticket: 1,
+            replies: HashMap::new(),
+        };
+        for index in 0..cell.arms.len() {
+            cell.record_path(index);
+        }
+        Ok(cell)
+    }
+
+    /// Simulated seconds since opening.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * STEP
+    }
+
+    pub fn arm_names(&self) -> Vec<&str> {
+        self.arms.iter().map(|a| a.name.as_str()).collect()
+    }
+
+    pub fn arm_index(&self, name: &str) -> Result<usize, CellError> {
+        self.arms
+            .iter()
+            .position(|a| a.name == name)
+            .ok_or_else(|| CellError::UnknownDevice { kind: "arm", name: name.to_string() })
+    }
+
+    pub fn is_busy(&self, arm: usize) -> bool {
+        self.arms.get(arm).is_some_and(|a| a.activity.is_some())
+    }
+
+    pub fn controller(&self, arm: usize) -> Option<&Controller> {
+        self.arms.get(arm).map(|a| &a.controller)
+    }
+
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    fn record(&mut self, kind: EventKind) {
+        let event = Event { time: self.time(), kind };
+        if let Some(trace) = &mut self.trace {
+            // A failing trace file must not stop the cell; the events stay
+            // available from `events`.
+            let _ = writeln!(trace, "{}", event.json_line());
+        }
+        self.events.push(event);
+    }
+
+    /// Hands a command string to an idle arm's controller. A busy or
+    /// unknown arm executes nothing and gives `Done("")`: callers wait until
+    /// [`Cell::is_busy`] is false.
+    pub fn submit(&mut self, arm: usize, text: &str) -> Submission {
+        if self.is_busy(arm) || arm >= self.arms.len() {
+            return Submission::Done(String::new());
+        }
+        let name = self.arms[arm].name.clone();
+        let outcome = self.arms[arm].controller.execute(text);
+        if let Some(reason) = outcome.refusal {
+            let code = self.arms[arm].controller.error();
+            self.record(EventKind::Refused { arm: name, command: text.to_string(), code, reason });
+            return Submission::Done(outcome.reply);
+        }
+        let work = match outcome.action {
+            Action::None => {
+                self.record(EventKind::Finished { arm: name, command: text.to_string(), reply: outcome.reply.clone() });
+                return Submission::Done(outcome.reply);
+            }
+            Action::Move { trajectory, grip_after } => Work::Move { trajectory, grip_after },
+            Action::Grip(grip) => Work::Grip(grip),
+            Action::Wait(seconds) => Work::Wait(seconds),
+        };
+        let ticket = self.next_ticket;
+        self.next_ticket += 1;
+        self.arms[arm].activity = Some(Activity { ticket, command: text.to_string(), start: self.time(), work });
+        self.record(EventKind::Started { arm: name, command: text.to_string() });
+        Submission::Pending(ticket)
+    }
+
+    /// True once a ticket's command is done and its reply not yet taken.
+    pub fn has_reply(&self, ticket: u64) -> bool {
+        self.replies.contains_key(&ticket)
+    }
+
+    /// The reply of a finished ticket (once).
+    pub fn take_reply(&mut self, ticket: u64) -> Option<String> {
+        self.replies.remove(&ticket)
+    }
+
+    /// Stops what an arm is doing where it is; its waiting command replies "".
+    pub fn stop(&mut self, arm: usize) {
+        let Some(activity) = self.arms.get_mut(arm).and_then(|a| a.activity.take()) else { return };
+        self.replies.insert(activity.ticket, String::new());
+        let name = self.arms[arm].name.clone();
+        self.record(EventKind::Stopped { arm: name, command: activity.command });
+    }
+
+    /// Forgets a ticket's reply nobody will take.
+    pub fn drop_ticket(&mut self, ticket: u64) {
+        self.replies.remove(&ticket);
+    }
+
+    /// Advances simulated time by one step.
+    pub fn step(&mut self) {
+        self.steps += 1;
+        let now = self.time();
+        for index in 0..self.arms.len() {
+            let arm = &mut self.arms[index];
+            if let Some(Activity { start, work: Work::Move { trajectory, .. }, .. }) = &arm.activity {
+                let joints = trajectory.at(now - start);
+                arm.controller.set_joints(joints);
+                self.world.set_arm(index, &joints);
+            }
+        }
+        for contact in self.world.step() {
+            self.record(EventKind::Collision { first: contact.first, second: contact.second, at: contact.at });
+            for arm in contact.arms {
+                self.arms[arm].controller.set_error(HARDWARE_ERROR);
+                self.stop(arm);
+            }
+        }
+        for index in 0..self.arms.len() {
+            let done = self.arms[index].activity.as_ref().is_some_and(|a| a.end() <= now + 1e-9);
+            if done {
+                self.finish(index);
+            }
+            self.record_path(index);
+        }
+    }
+
+    fn finish(&mut self, arm: usize) {
+        let Some(activity) = self.arms[arm].activity.take() else { return };
+        let grip = match activity.work {
+            Work::Move { grip_after, .. } => grip_after,
+            Work::Grip(grip) => Some(grip),
+            Work::Wait(_) => None,
+        };
+        if let Some(grip) = grip {
+            self.set_gripper(arm, grip);
+        }
+        self.replies.insert(activity.ticket, String::new());
+        let name = self.arms[arm].name.clone();
+        self.record(EventKind::Finished { arm: name, command: activity.command, reply: String::new() });
+    }
+
+    fn set_gripper(&mut self, arm: usize, grip: Grip) {
+        self.arms[arm].controller.set_gripper(grip);
+        let taken = match grip {
+            Grip::Closed => self.world.grip(arm).map(|w| (w, true)),
+            Grip::Open => self.world.release(arm).map(|w| (w, false)),
+        };
+        if let Some((workpiece, gripped)) = taken {
+            let arm = self.arms[arm].name.clone();
+            let workpiece = self.world.workpiece_name(workpiece).to_string();
+            self.record(if gripped {
+                EventKind::Gripped { arm, workpiece }
+            } else {
+                EventKind::Released { arm, workpiece }
+            });
+        }
+    }
+
+    fn record_path(&mut self, arm: usize) {
+        let point = self.world.tool_point(arm);
+        let path = &mut self.arms[arm].path;
+        let moved = path.last().is_none_or(|last| {
+            (0..3).map(|axis| (last[axis] - point[axis]).powi(2)).sum::<f64>() >= PATH_RESOLUTION * PATH_RESOLUTION
+        });
+        if moved && path.len() < MAX_PATH_POINTS {
+            path.push(point);
+        }
+    }
+
+    /// Executes a command to its end, stepping as needed; the reply.
+    pub fn run_command(&mut self, arm: usize, text: &str) -> String {
+        while self.is_busy(arm) {
+            self.step();
+        }
+        match self.submit(arm, text) {
+            Submission::Done(reply) => reply,
+            Submission::Pending(ticket) => loop {
+                if let Some(reply) = self.take_reply(ticket) {
+                    break reply;
+                }
+                self.step();
+            },
+        }
+    }
+
+    /// Lets `seconds` of simulated time pass.
+    pub fn advance(&mut self, seconds: f64) {
+        for _ in 0..(seconds / STEP).round().max(0.0) as u64 {
+            self.step();
+        }
+    }
+
+    fn reader_index(&self, name: &str) -> Result<usize, CellError> {
+        self.readers
+            .iter()
+            .position(|r| r.name == name)
+            .ok_or_else(|| CellError::UnknownDevice { kind: "reader", name: name.to_string() })
+    }
+
+    pub fn read_barcode(&mut self, reader: &str) -> Result<ReadResult, CellError> {
+        let index = self.reader_index(reader)?;
+        let label = self.world.label_in(&self.readers[index].field);
+        let result = self.readers[index].read(label.as_deref());
+        self.record(EventKind::Read { reader: reader.to_string(), result: result.clone() });
+        Ok(result)
+    }
+
+    pub fn set_reader_faults(&mut self, reader: &str, faults: Faults) -> Result<(), CellError> {
+        let index = self.reader_index(reader)?;
+        self.readers[index].set_faults(faults);
+        Ok(())
+    }
+
+    pub fn workpieces(&self) -> Vec<WorkpieceState> {
+        self.world.workpieces()
+    }
+
+    /// Adds a workpiece given as a `workpiece` description line.
+    pub fn add_workpiece(&mut self, line: &str) -> Result<(), CellError> {
+        let mut scratch = Description::default();
+        scratch.add_line(line).map_err(CellError::BadDevice)?;
+        let Some(spec) = scratch.workpieces.pop() else {
+            return Err(CellError::BadDevice(format!("not a workpiece: {line:?}")));
+        };
+        if self.description.names().any(|name| name == spec.name) {
+            return Err(CellError::BadDevice(format!("device name {} is used twice", spec.name)));
+        }
+        self.world.add_workpiece(&spec);
+        self.record(EventKind::Added { workpiece: spec.name.clone() });
+        self.description.workpieces.push(spec);
+        Ok(())
+    }
+
+    pub fn set_conveyor_speed(&mut self, name: &str, speed: f64) -> Result<(), CellError> {
+        if self.world.set_conveyor_speed(name, speed) {
+            Ok(())
+        } else {
+            Err(CellError::UnknownDevice { kind: "conveyor", name: name.to_string() })
+        }
+    }
+
+    pub fn conveyor_speed(&self, name: &str) -> Result<f64, CellError> {
+        self.world
+            .conveyor_speed(name)
+            .ok_or_else(|| CellError::UnknownDevice { kind: "conveyor", name: name.to_string() })
+    }
+
+    /// The cell from above and from the side, with tool paths and collisions.
+    pub fn views_svg(&self) -> String {
+        let paths: Vec<(&str, &[[f64; 3]])> = self.arms.iter().map(|a| (a.name.as_str(), a.path.as_slice())).collect();
+        svg::cell_views(&self.description, &paths, &self.events)
+    }
+
+    /// What each arm did over time.
+    pub fn timeline_svg(&self) -> String {
+        svg::timeline(&self.arm_names(), &self.events, self.time())
+    }
+}
+
+impl Drop for Cell {
+    fn drop(&mut self) {
+        if let Some(trace) = &mut self.trace {
+            let _ = trace.flush();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) const TWO_ARMS: &str = "arm arm1 0 0 0 0\narm arm2 700 0 0 180\n\
+        table buffer 300 -50 0 400 50 100\n\
+        workpiece w1 30 30 30 0.05 350 0 115 A1\n\
+        reader r1 300 -50 100 400 50 200\n";
+
+    pub(crate) fn cell(text: &str) -> Cell {
+        Cell::open(Description::parse(text).unwrap(), &CellOptions::default()).unwrap()
+    }
+
+    fn kinds(cell: &Cell) -> Vec<&'static str> {
+        cell.events().iter().map(|e| e.kind.name()).collect()
+    }
+
+    #[test]
+    fn commands_take_simulated_time() {
+        let mut c = cell(TWO_ARMS);
+        assert_eq!(c.run_command(0, "SP 9"), "");
+        assert_eq!(c.time(), 0.0);
+        c.run_command(0, "MJ 30,0,0,0,0");
+        assert!((c.time() - 0.25).abs() < STEP + 1e-9, "{}", c.time());
+        c.run_command(0, "TI 10");
+        assert!((c.time() - 1.25).abs() < 2.0 * STEP + 1e-9);
+        assert_eq!(c.run_command(0, "WH"), c.controller(0).map(|k| controller::where_reply(&k.pose())).unwrap());
+    }
+
+    #[test]
+    fn pick_and_place_moves_the_workpiece() {
+        let mut c = cell(TWO_ARMS);
+        c.advance(0.5);
+        for command in [
+            "SP 9",
+            "MP 350,0,160,-90,0",
+            "GO",
+            "PD 1,350,0,115,-90,0",
+            "MS 1",
+            "GC",
+            "DW 0,0,60",
+            "MP 250,-150,40,-90,0",
+            "GO",
+        ] {
+            c.run_command(0, command);
+            assert_eq!(c.controller(0).unwrap().error(), 0, "{command}");
+        }
+        c.advance(1.0);
+        let at = c.workpieces()[0].at;
+        assert!((at[0] - 250.0).abs() < 1.0 && (at[1] + 150.0).abs() < 1.0 && (at[2] - 15.0).abs() < 1.5, "{at:?}");
+        assert!(kinds(&c).contains(&"gripped") && kinds(&c).contains(&"released"));
+        assert_eq!(c.run_command(0, "ER"), "0");
+    }
+
+    #[test]
+    fn collision_stops_both_arms_with_error_one() {
+        let mut c = cell(TWO_ARMS);
+        c.run_command(0, "SP 9");
+        c.run_command(1, "SP 9");
+        // arm1 reaches over the buffer towards arm2, then arm2 towards arm1.
+        let first = c.submit(0, "MJ 0,-80,70,0,0");
+        let second = c.submit(1, "MJ 0,-80,70,0,0");
+        assert!(matches!(first, Submission::Pending(_)) && matches!(second, Submission::Pending(_)));
+        while c.is_busy(0) || c.is_busy(1) {
+            c.step();
+        }
+        let collisions: Vec<_> = c.events().iter().filter(|e| matches!(e.kind, EventKind::Collision { .. })).collect();
+        assert!(!collisions.is_empty(), "{:?}", c.events());
+        assert!(collisions.iter().all(|e| e.time == collisions[0].time), "both arms stop at the first contact");
+        assert_eq!(c.run_command(0, "ER"), "1");
+        assert_eq!(c.run_command(1, "ER"), "1");
+        assert_eq!(c.run_command(0, "MJ 0,10,0,0,0"), "");
+        assert_eq!(kinds(&c).last(), Some(&"refused"));
+        c.run_command(0, "RS");
+        assert_eq!(c.run_command(0, "ER"), "0");
+    }
+
+    #[test]
+    fn same_submissions_give_the_same_events() {
+        let run = || {
+            let mut c = cell(TWO_ARMS);
+            c.submit(0, "MP 350,0,200,-90,0");
+            c.advance(0.3);
+            c.submit(1, "MP 350,0,200,-90,0");
+            c.advance(5.0);
+            c.events().to_vec()
+        };
+        assert_eq!(run(), run());
+    }
+
+    #[test]
+    fn reader_sees_the_workpiece_in_its_field() {
+        let mut c = cell(TWO_ARMS);
+        c.advance(0.5);
+        assert_eq!(c.read_barcode("r1").unwrap(), ReadResult::Code("A1".into()));
+        c.set_reader_faults("r1", Faults::Script([reader::ScriptedRead::SystemError(1)].into())).unwrap();
+        assert!(matches!(c.read_barcode("r1").unwrap(), ReadResult::SystemError { code: 1, .. }));
+        assert!(c.read_barcode("nothing").is_err());
+    }
+
+    #[test]
+    fn workpieces_can_be_added_once() {
+        let mut c = cell(TWO_ARMS);
+        c.add_workpiece("workpiece w2 30 30 30 0.05 350 0 300 B2").unwrap();
+        assert!(c.add_workpiece("workpiece w2 30 30 30 0.05 350 0 300 B2").is_err());
+        assert!(c.add_workpiece("table t 0 0 0 1 1 1").is_err());
+        assert_eq!(c.workpieces().len(), 2);
+    }
+
+    #[test]
+    fn trace_has_one_json_line_per_event() {
+        let path = std::env::temp_dir().join(format!("proloop-trace-{}.jsonl", std::process::id()));
+        let options = CellOptions { seed: 0, trace: Some(path.clone()) };
+        let mut c = Cell::open(Description::parse(TWO_ARMS).unwrap(), &options).unwrap();
+        c.run_command(0, "MJ 10,0,0,0,0");
+        c.run_command(0, "WH");
+        let count = c.events().len();
+        drop(c);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(text.lines().count(), count);
+        assert!(text.lines().all(|l| l.starts_with("{\"time\":") && l.ends_with('}')));
+    }
+}

@@ -1,0 +1,408 @@
+//! A cell shared by threads: each thread drives its own arms, and whichever
+//! thread waits for its command steps the whole cell, so two arms commanded
+//! from two threads move at the same time in simulated time.
+//!
+//! In `Fast` mode steps follow each other as quickly as the machine allows;
+//! in `Realtime(f)` a step waits until `f` simulated seconds have passed per
+//! wall second. Simulated time advances only while some thread waits for a
+//! command or for time to pass, so a single-threaded program sees the same
+//! events in both modes.
+//!
+//! Each thread that sends commands or waits is a *driver*, named by the
+//! caller. In `Fast` mode a step is held back while a driver that is not
+//! waiting finished its last command or wait less than [`DRIVER_GRACE`] ago:
+//! a thread that computes its next command between two of its own would
+//! otherwise find that the others' arms have raced ahead in simulated time,
+//! and its arm would lose that time. Other calls (reading events, the time,
+//! a barcode) do not count, so a thread that only watches never slows the
+//! cell down. A driver that has *attached* holds time back whenever it is
+//! not waiting, however long it computes, until it detaches: with every arm
+//! thread attached, a multi-threaded program is as repeatable as a
+//! single-threaded one, whatever the load of the machine.
+
+use super::{Cell, CellError, Submission, STEP};
+use std::collections::HashMap;
+use std::sync::{Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TimeMode {
+    Fast,
+    /// Simulated seconds per wall second.
+    Realtime(f64),
+}
+
+/// Why a wait ended without its answer.
+#[derive(Debug)]
+pub enum WaitError {
+    /// The cell was closed meanwhile.
+    Closed,
+    /// The caller's `keep_waiting` said stop; the arm was stopped.
+    Interrupted,
+    Cell(CellError),
+}
+
+impl From<CellError> for WaitError {
+    fn from(error: CellError) -> Self {
+        WaitError::Cell(error)
+    }
+}
+
+/// When pacing lags behind by more than this, it starts afresh instead of
+/// racing to catch up (e.g. after the program paused between commands).
+const MAX_LAG: Duration = Duration::from_millis(100);
+/// Longest sleep before looking again (so waits stay interruptible).
+const MAX_SLEEP: Duration = Duration::from_millis(20);
+
+struct Pacing {
+    wall: Instant,
+    simulated: f64,
+}
+
+/// How long a driver between commands holds simulated time back.
+pub const DRIVER_GRACE: Duration = Duration::from_millis(2);
+
+/// What a waiting driver waits for.
+#[derive(Clone, Copy, PartialEq)]
+enum Await {
+    Nothing,
+    ArmFree(usize),
+    Reply(u64),
+    Time(f64),
+}
+
+struct Driver {
+    waiting: bool,
+    awaits: Await,
+    active: Instant,
+    attached: bool,
+}
+
+struct State {
+    cell: Option<Cell>,
+    pacing: Pacing,
+    drivers: HashMap<u64, Driver>,
+}
+
+impl State {
+    fn set_waiting(&mut self, driver: u64, waiting: bool) {
+        let entry = self.drivers.entry(driver).or_insert(Driver {
+            waiting,
+            awaits: Await::Nothing,
+            active: Instant::now(),
+            attached: false,
+        });
+        entry.waiting = waiting;
+        entry.awaits = Await::Nothing;
+        entry.active = Instant::now();
+    }
+
+    fn set_await(&mut self, driver: u64, awaits: Await) {
+        if let Some(entry) = self.drivers.get_mut(&driver) {
+            entry.awaits = awaits;
+        }
+    }
+
+    /// True if a driver that is not waiting may send a command soon.
+    /// A driver whose wait is over holds time back too: it is about to
+    /// return, and its next command belongs to this moment.
+    fn held_back(&self, now: Instant) -> bool {
+        let cell = self.cell.as_ref();
+        self.drivers.values().any(|d| {
+            if d.waiting {
+                match d.awaits {
+                    Await::Nothing => false,
+                    Await::ArmFree(arm) => cell.is_some_and(|c| !c.is_busy(arm)),
+                    Await::Reply(ticket) => cell.is_some_and(|c| c.has_reply(ticket)),
+                    Await::Time(until) => cell.is_some_and(|c| c.time() >= until),
+                }
+            } else {
+                d.attached || now.duration_since(d.active) < DRIVER_GRACE
+            }
+        })
+    }
+}
+
+pub struct SharedCell {
+    state: Mutex<State>,
+    mode: TimeMode,
+}
+
+impl SharedCell {
+    pub fn new(cell: Cell, mode: TimeMode) -> Self {
+        let pacing = Pacing { wall: Instant::now(), simulated: cell.time() };
+        SharedCell { state: Mutex::new(State { cell: Some(cell), pacing, drivers: HashMap::new() }), mode }
+    }
+
+    fn lock(&self) -> MutexGuard<'_, State> {
+        // A panic while stepping leaves a cell whose invariants we cannot
+        // vouch for: treat it as closed rather than poison every caller.
+        match self.state.lock() {
+            Ok(guard) => guard,
+            Err(poisoned) => {
+                let mut guard = poisoned.into_inner();
+                guard.cell = None;
+                guard
+            }
+        }
+    }
+
+    /// Runs `f` on the cell unless it is closed.
+    pub fn with<R>(&self, f: impl FnOnce(&mut Cell) -> R) -> Result<R, WaitError> {
+        let mut state = self.lock();
+        state.cell.as_mut().map(f).ok_or(WaitError::Closed)
+    }
+
+
+    /// From now on `driver` holds fast time back whenever it is not waiting.
+    pub fn attach(&self, driver: u64) -> Result<(), WaitError> {
+        let mut state = self.lock();
+        state.cell.as_ref().ok_or(WaitError::Closed)?;
+        state.set_waiting(driver, false);
+        if let Some(entry) = state.drivers.get_mut(&driver) {
+            entry.attached = true;
+        }
+        Ok(())
+    }
+
+    /// Ends `attach`; the driver holds time back no longer.
+    pub fn detach(&self, driver: u64) {
+        self.lock().drivers.remove(&driver);
+    }
+
+    /// Closes the cell; waiting threads return `Closed`.
+    pub fn close(&self) -> bool {
+        let mut state = self.lock();
+        if let Some(cell) = state.cell.as_mut() {
+            for arm in 0..cell.arm_names().len() {
+                cell.stop(arm);
+            }
+        }
+        state.cell.take().is_some()
+    }
+
+    /// One step of the cell if its time has come; otherwise sleeps a little.
+    /// The lock is released either way so other threads get their turn.
+    fn advance(&self, mut state: MutexGuard<'_, State>) -> Result<(), WaitError> {
+        let now = Instant::now();
+        if self.mode == TimeMode::Fast && state.held_back(now) {
+            drop(state);
+            std::thread::yield_now();
+            return Ok(());
+        }
+        let State { cell, pacing, .. } = &mut *state;
+        let cell = cell.as_mut().ok_or(WaitError::Closed)?;
+        if let TimeMode::Realtime(factor) = self.mode {
+            let due =
+                pacing.wall + Duration::from_secs_f64(((cell.time() + STEP - pacing.simulated) / factor).max(0.0));
+            if now < due {
+                drop(state);
+                std::thread::sleep((due - now).min(MAX_SLEEP));
+                return Ok(());
+            }
+            if now - due > MAX_LAG {
+                *pacing = Pacing { wall: now, simulated: cell.time() };
+            }
+        }
+        cell.step();
+        drop(state);
+        if self.mode == TimeMode::Fast {
+            std::thread::yield_now();
+        }
+        Ok(())
+    }
+
+    /// Sends a command to an arm and returns its reply once it has been
+    /// executed. `keep_waiting` is asked between steps; when it says no, the
+    /// arm is stopped and the wait ends with `Interrupted`.
+    ///
+    /// The driver counts as waiting from the moment its command is pending
+    /// (or it waits for its arm to be free) until it has its reply, each
+    /// change made under the lock that decides about the next step.
+    pub fn command(
+        &self,
+        driver: u64,
+        arm: usize,
+        text: &str,
+        keep_waiting: &mut dyn FnMut() -> bool,
+    ) -> Result<String, WaitError> {
+        let result = self.run_command(driver, arm, text, keep_waiting);
+        self.lock().set_waiting(driver, false);
+        result
+    }
+
+    fn run_command(
+        &self,
+        driver: u64,
+        arm: usize,
+        text: &str,
+        keep_waiting: &mut dyn FnMut() -> bool,
+    ) -> Result<String, WaitError> {
+        let ticket = loop {
+            let mut state = self.lock();
+            let cell = state.cell.as_mut().ok_or(WaitError::Closed)?;
+            if !cell.is_busy(arm) {
+                match cell.submit(arm, text) {
+                    Submission::Done(reply) => {
+                        state.set_waiting(driver, false);
+                        return Ok(reply);
+                    }
+                    Submission::Pending(ticket) => {
+                        state.set_waiting(driver, true);
+                        state.set_await(driver, Await::Reply(ticket));
+                        break ticket;
+                    }
+                }
+            }
+            state.set_waiting(driver, true);
+            state.set_await(driver, Await::ArmFree(arm));
+            self.advance(state)?;
+            if !keep_waiting() {
+                return Err(WaitError::Interrupted);
+            }
+        };
+        loop {
+            let mut state = self.lock();
+            let cell = state.cell.as_mut().ok_or(WaitError::Closed)?;
+            if let Some(reply) = cell.take_reply(ticket) {
+                state.set_waiting(driver, false);
+                return Ok(reply);
+            }
+            if !keep_waiting() {
+                cell.stop(arm);
+                cell.drop_ticket(ticket);
+                return Err(WaitError::Interrupted);
+            }
+            self.advance(state)?;
+        }
+    }
+
+    /// Lets `seconds` of simulated time pass (stepping with everyone else).
+    pub fn wait(&self, driver: u64, seconds: f64, keep_waiting: &mut dyn FnMut() -> bool) -> Result<(), WaitError> {
+        let result = self.run_wait(driver, seconds, keep_waiting);
+        self.lock().set_waiting(driver, false);
+        result
+    }
+
+    fn run_wait(&self, driver: u64, seconds: f64, keep_waiting: &mut dyn FnMut() -> bool) -> Result<(), WaitError> {
+        let until = {
+            let mut state = self.lock();
+            let until = state.cell.as_ref().ok_or(WaitError::Closed)?.time() + seconds - STEP / 2.0;
+            state.set_waiting(driver, true);
+            state.set_await(driver, Await::Time(until));
+            until
+        };
+        loop {
+            let mut state = self.lock();
+            match &state.cell {
+                None => return Err(WaitError::Closed),
+                Some(cell) if cell.time() >= until => {
+                    state.set_waiting(driver, false);
+                    return Ok(());
+                }
+                Some(_) => {}
+            }
+            self.advance(state)?;
+            if !keep_waiting() {
+                return Err(WaitError::Interrupted);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::description::Description;
+    use super::super::events::EventKind;
+    use super::super::CellOptions;
+    use super::*;
+    use std::sync::Arc;
+
+    const ARMS: &str = "arm arm1 0 0 0 0\narm arm2 1500 0 0 180\n";
+
+    fn shared(mode: TimeMode) -> Arc<SharedCell> {
+        let cell = Cell::open(Description::parse(ARMS).unwrap(), &CellOptions::default()).unwrap();
+        Arc::new(SharedCell::new(cell, mode))
+    }
+
+    #[test]
+    fn attached_drivers_keep_in_step_however_long_they_compute() {
+        let cell = shared(TimeMode::Fast);
+        let ready = Arc::new(std::sync::Barrier::new(2));
+        let threads: Vec<_> = (0..2)
+            .map(|arm| {
+                let cell = Arc::clone(&cell);
+                let ready = Arc::clone(&ready);
+                std::thread::spawn(move || {
+                    let driver = 10 + arm as u64;
+                    cell.attach(driver).unwrap();
+                    ready.wait();
+                    for _ in 0..3 {
+                        cell.command(driver, arm, "MJ 10,0,0,0,0", &mut || true).unwrap();
+                        // far longer than the grace of unattached drivers
+                        std::thread::sleep(Duration::from_millis(5 * (arm as u64 + 1)));
+                    }
+                    cell.detach(driver);
+                })
+            })
+            .collect();
+        for thread in threads {
+            thread.join().unwrap();
+        }
+        let starts: Vec<(f64, String)> = cell
+            .with(|c| {
+                c.events()
+                    .iter()
+                    .filter_map(|e| match &e.kind {
+                        EventKind::Started { arm, .. } => Some((e.time, arm.clone())),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .unwrap();
+        let at = |arm: &str| starts.iter().filter(|(_, a)| a == arm).map(|(t, _)| *t).collect::<Vec<_>>();
+        assert_eq!(at("arm1").len(), 3);
+        assert_eq!(at("arm1"), at("arm2"), "both arms start each turn at the same simulated time");
+    }
+
+    fn event_names(mode: TimeMode) -> Vec<String> {
+        let cell = shared(mode);
+        for (arm, command) in
+            [(0, "SP 9"), (0, "MJ 5,0,0,0,0"), (1, "MJ -5,0,0,0,0"), (0, "WH"), (1, "TI 1"), (1, "ER")]
+        {
+            cell.command(0, arm, command, &mut || true).unwrap();
+        }
+        cell.wait(0, 0.05, &mut || true).unwrap();
+        cell.with(|c| c.events().iter().map(|e| format!("{:.2} {}", e.time, e.json_line())).collect()).unwrap()
+    }
+
+    #[test]
+    fn realtime_and_fast_give_the_same_events() {
+        assert_eq!(event_names(TimeMode::Fast), event_names(TimeMode::Realtime(20.0)));
+    }
+
+    #[test]
+    fn closing_ends_a_wait() {
+        let cell = shared(TimeMode::Realtime(1.0));
+        let waiter = {
+            let cell = Arc::clone(&cell);
+            std::thread::spawn(move || cell.command(1, 0, "MJ 90,0,0,0,0", &mut || true))
+        };
+        assert!(cell.close());
+        assert!(matches!(waiter.join().unwrap(), Err(WaitError::Closed)));
+        assert!(matches!(cell.command(0, 0, "WH", &mut || true), Err(WaitError::Closed)));
+    }
+
+    #[test]
+    fn interrupting_a_wait_stops_the_arm() {
+        let cell = shared(TimeMode::Fast);
+        let mut polls = 0;
+        let result = cell.command(0, 0, "MJ 90,0,0,0,0", &mut || {
+            polls += 1;
+            polls < 5
+        });
+        assert!(matches!(result, Err(WaitError::Interrupted)));
+        let stopped = cell.with(|c| c.events().iter().any(|e| matches!(e.kind, EventKind::Stopped { .. }))).unwrap();
+        assert!(stopped && !cell.with(|c| c.is_busy(0)).unwrap());
+    }
+}

@@ -1,0 +1,690 @@
+:- module(proloop_cell,
+          [ cell_open/3,                % +Description, -Cell, +Options
+            cell_close/1,               % +Cell
+            cell_arms/2,                % +Cell, -Arms
+            cell_command/4,             % +Cell, +Arm, +Command, -Reply
+            cell_attach/1,              % +Cell
+            cell_detach/1,              % +Cell
+            cell_time/2,                % +Cell, -Seconds
+            cell_wait/2,                % +Cell, +Seconds
+            cell_events/2,              % +Cell, -Events
+            cell_events/3,              % +Cell, +From, -Events
+            cell_arm_state/3,           % +Cell, +Arm, -State
+            cell_read_barcode/3,        % +Cell, +Reader, -Result
+            cell_reader_faults/3,       % +Cell, +Reader, +Faults
+            cell_workpieces/2,          % +Cell, -Workpieces
+            cell_add_workpiece/2,       % +Cell, +Workpiece
+            cell_conveyor_speed/3,      % +Cell, +Conveyor, -Speed
+            cell_set_conveyor_speed/3,  % +Cell, +Conveyor, +Speed
+            cell_description/2,         % +Cell, -Description
+            cell_regions/2,             % +Cell, -Regions
+            cell_places/2,              % +Cell, -Places
+            cell_to_arm/4,              % +Cell, +Arm, +CellPoint, -ArmPoint
+            cell_svg/2,                 % +Cell, +File
+            cell_timeline_svg/2,        % +Cell, +File
+            cell_default_description/1  % -Description
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(option)).
+:- use_module(library(readutil)).
+:- use_module(library(yall)).
+:- use_module(native).
+
+/** <module> The simulated working cell
+
+A cell is a Rapier physics world with Mitsubishi RV-M1 arms, each driven
+by its own controller that executes the Movemaster command language as
+strings, plus fixed equipment (tables, bins, magazines), conveyors,
+workpieces with barcodes and barcode readers.  Arms are kinematic: their
+links follow the controllers' joint angles; workpieces are dynamic: they
+fall, rest, ride conveyors and are carried by a closed gripper.  Links of
+one arm touching another arm, fixed equipment or the floor are a
+collision: the arms involved stop, their controllers go into error state
+1 and an event records both bodies and the time.
+
+Coordinates are millimetres in the cell frame (z up, the floor is z = 0);
+commands to an arm are in that arm's own base frame, as on the real
+controller (see cell_to_arm/4).  Simulated time advances only while a
+thread waits in cell_command/4 or cell_wait/2, in steps of 10 ms: as fast
+as the machine allows in mode `fast`, paced to the wall clock in mode
+`realtime(Factor)`.  A program that drives each arm from its own thread
+sees the arms move at the same time; a single-threaded program gets the
+same events in both modes.
+
+A description is a list of these terms (lengths in mm):
+
+  - arm(Name, Options): an RV-M1; base(X,Y,Z) (default origin),
+    yaw(Degrees) about the vertical axis, model(rv_m1), urdf(File)
+    to load another arm model.
+  - workpiece(Name, Options): at(X,Y,Z) (its centre, required),
+    size(W,D,H) (default 30×30×30), mass(Kg) (default 0.05),
+    barcode(Code) (default the name).
+  - conveyor(Name, Options): from(X,Y), to(X,Y) (required), height(Z)
+    of the belt (default 100), width(W) (default 80), speed(MmPerSecond)
+    (default 100).  A low stopper at the far end holds workpieces.
+  - table(Name, Box), bin(Name, Box), magazine(Name, Box) with
+    Box = box(X1,Y1,Z1,X2,Y2,Z2); bins are open boxes.
+  - reader(Name, Options): a barcode reader; field(Box) is the region
+    where a workpiece's centre must lie to be read.
+  - region(Name, Box): a region for a critical section (no physics).
+  - place(Name, point(X,Y,Z)): a named place (no physics).
+
+The controllers understand this subset of the Movemaster command
+language (positions are registers 1..629, poses X,Y,Z in mm and pitch P
+and roll R in degrees, in the arm's base frame; P and R default to 0):
+
+| Command               | Effect                                          | Reply |
+|-----------------------|-------------------------------------------------|-------|
+| `NT`, `OG`            | move to the nest (origin) joints 0,90,-90,-90,0 | |
+| `MP x,y,z[,p[,r]]`    | joint-interpolated move to a pose               | |
+| `MO n[,O/C]`          | joint-interpolated move to position n, then open/close | |
+| `MJ w,s,e,p,r`        | turn each joint by a relative angle             | |
+| `MS n[,k][,O/C]`      | straight line to position n (k intermediate points at least) | |
+| `DW dx,dy,dz`         | straight line by an increment                   | |
+| `PD n,x,y,z[,p[,r]]`  | define position n                               | |
+| `HE n`                | store the current pose as position n            | |
+| `SP s[,H/L]`          | speed level 0..9 (10%..100% of each joint's top speed), default 4 | |
+| `GO`, `GC`            | open, close the gripper (0.3 s)                 | |
+| `TI t`                | wait t tenths of a second                       | |
+| `WH`                  | where                                           | "X,Y,Z,P,R", one decimal |
+| `ER`                  | error state                                     | "0", "1" or "2" |
+| `RS`                  | reset: clear the error state                    | |
+
+Error state 1 is a collision, 2 a command that cannot be executed:
+malformed, an undefined position, a pose out of reach or a straight line
+that leaves the reach.  While an error is pending only `ER`, `RS` and
+`WH` are executed; other commands are refused (event `refused`).
+
+Names are atoms of lower-case letters, digits and underscores starting
+with a letter.  Device names are unique in the cell; places and regions
+have name spaces of their own.
+*/
+
+:- dynamic cell_record/2.               % Id, Description
+
+%!  cell_open(+Description, -Cell, +Options) is det.
+%
+%   Opens a cell and unifies Cell with its handle, a term cell(N).
+%   Description is `default` (the cell of cell_default_description/1),
+%   a list of description terms, or file(File) with one description term
+%   per clause.  Options are mode(fast) (default) or mode(realtime(F))
+%   (F simulated seconds per wall second), seed(N) for the readers' fault
+%   injection, and trace(File) to write every event as a JSON line.  The
+%   handle can be used from any thread until cell_close/1; a cell is not
+%   garbage collected, so close it when done.
+%
+%   @error type_error(list, Description) or domain_error(cell_item, Item)
+%   for a description that is not a list of description terms
+%   @error domain_error(cell_device_name, Name) for a bad or repeated name
+%   @error domain_error(cell_mode, Mode) for an unknown time mode
+
+cell_open(Description, Cell, Options) :-
+    must_be(list, Options),
+    description_items(Description, Items),
+    option(mode(Mode), Options, fast),
+    mode_factor(Mode, Factor),
+    option(seed(Seed), Options, 0),
+    must_be(nonneg, Seed),
+    (   option(trace(TraceFile), Options)
+    ->  absolute_file_name(TraceFile, Trace)
+    ;   Trace = ''
+    ),
+    check_items(Items),
+    foldl(item_line, Items, Lines, []),
+    atomic_list_concat(Lines, '\n', Text),
+    cell_open_native(Text, Factor, Seed, Trace, Id),
+    assertz(cell_record(Id, Items)),
+    Cell = cell(Id).
+
+description_items(Description, _) :-
+    var(Description),
+    !,
+    instantiation_error(Description).
+description_items(default, Items) :-
+    !,
+    cell_default_description(Items).
+description_items(file(File), Items) :-
+    !,
+    read_file_to_terms(File, Items, []).
+description_items(Items, Items) :-
+    must_be(list, Items).
+
+mode_factor(Mode, _) :-
+    var(Mode),
+    !,
+    instantiation_error(Mode).
+mode_factor(fast, 0.0) :- !.
+mode_factor(realtime(F), Factor) :-
+    number(F), F > 0,
+    !,
+    Factor is float(F).
+mode_factor(Mode, _) :-
+    domain_error(cell_mode, Mode).
+
+%!  cell_close(+Cell) is det.
+%
+%   Closes Cell: arms still moving stop, threads waiting on it get an
+%   existence error, and the trace file is flushed.
+%
+%   @error existence_error(cell, Cell) if Cell is not open
+
+cell_close(Cell) :-
+    cell_id(Cell, Id),
+    cell_close_native(Id),
+    retractall(cell_record(Id, _)).
+
+%!  cell_arms(+Cell, -Arms) is det.
+%
+%   Arms is the list of the cell's arm names in description order.
+
+cell_arms(Cell, Arms) :-
+    cell_id(Cell, Id),
+    cell_arms_native(Id, Text),
+    term_string(Arms, Text).
+
+%!  cell_command(+Cell, +Arm, +Command, -Reply) is det.
+%
+%   Sends the Movemaster command string Command (any text) to Arm's
+%   controller and returns once it has been executed in simulated time.
+%   Reply is the reply line as a string (`WH`: "X,Y,Z,P,R" with one
+%   decimal; `ER`: "0", "1" or "2") or "" for commands without one.  A
+%   command the controller cannot execute (bad syntax, an undefined
+%   position, out of reach) does not raise: it sets error state 2, to be
+%   read with `ER` and cleared with `RS`.  If the arm is executing a
+%   command sent by another thread, this one waits its turn.  A signal to
+%   the waiting thread (thread_signal/2) stops the arm where it is.
+%
+%   @error existence_error(cell, Cell), existence_error(arm, Arm)
+%   @error type_error(text, Command)
+
+cell_command(Cell, Arm, Command, Reply) :-
+    cell_id(Cell, Id),
+    must_be(atom, Arm),
+    cell_command_native(Id, Arm, Command, Reply).
+
+%!  cell_attach(+Cell) is det.
+%!  cell_detach(+Cell) is det.
+%
+%   Attaches the calling thread to Cell as one of its drivers, or ends
+%   that.  In mode `fast`, simulated time advances only while every
+%   attached thread waits in cell_command/4 or cell_wait/2, so a program
+%   with one thread per arm runs the same in simulated time however long
+%   its threads compute between commands and whatever the load of the
+%   machine.  (A thread that is not attached holds time back for 2 ms of
+%   wall time after each of its commands.)  Attach only threads that drive
+%   the cell: an attached thread that waits for something else, such as
+%   thread_join/2 on another driver, stops the clock for everyone.  A
+%   thread that ends detaches itself.  Such a program repeats its events at
+%   the same simulated times; commands that two threads send at the same
+%   instant may be listed in either order.
+
+cell_attach(Cell) :-
+    cell_id(Cell, Id),
+    cell_attach_native(Id),
+    thread_at_exit(catch(cell_detach_native(Id), _, true)).
+
+cell_detach(Cell) :-
+    cell_id(Cell, Id),
+    cell_detach_native(Id).
+
+%!  cell_time(+Cell, -Seconds) is det.
+%
+%   Seconds is the simulated time since the cell was opened.
+
+cell_time(Cell, Seconds) :-
+    cell_id(Cell, Id),
+    cell_time_native(Id, Seconds).
+
+%!  cell_wait(+Cell, +Seconds) is det.
+%
+%   Lets Seconds of simulated time pass: the conveyor runs, workpieces
+%   fall and the other arms go on with their commands.
+
+cell_wait(Cell, Seconds) :-
+    cell_id(Cell, Id),
+    must_be(number, Seconds),
+    (   Seconds >= 0
+    ->  true
+    ;   domain_error(non_negative, Seconds)
+    ),
+    cell_wait_native(Id, Seconds).
+
+%!  cell_events(+Cell, -Events) is det.
+%!  cell_events(+Cell, +From, -Events) is det.
+%
+%   Events is the list of everything that happened in the cell so far, or
+%   from the From-th event on (counting from 0), oldest first, each
+%   event(Time, What) with What one of
+%
+%     - started(Arm, Command), finished(Arm, Command, Reply)
+%     - refused(Arm, Command, ErrorState, Reason): not executed
+%     - stopped(Arm, Command): cut short by a collision or a signal
+%     - collision(Body1, Body2, point(X,Y,Z)): a body is a device name or
+%       Arm/Link (links base, body, upper_arm, forearm, wrist, hand)
+%     - gripped(Arm, Workpiece), released(Arm, Workpiece)
+%     - read(Reader, Result), added(Workpiece)
+
+cell_events(Cell, Events) :-
+    cell_events(Cell, 0, Events).
+
+cell_events(Cell, From, Events) :-
+    cell_id(Cell, Id),
+    must_be(nonneg, From),
+    cell_events_native(Id, From, Text),
+    term_string(Events, Text).
+
+%!  cell_arm_state(+Cell, +Arm, -State) is det.
+%
+%   State is [joints(J1,..,J5), pose(X,Y,Z,P,R), gripper(open|closed),
+%   error(E), speed(S), busy(Bool)] for Arm now; the pose is in the arm's
+%   base frame.
+
+cell_arm_state(Cell, Arm, State) :-
+    cell_id(Cell, Id),
+    must_be(atom, Arm),
+    cell_arm_state_native(Id, Arm, Text),
+    term_string(State, Text).
+
+%!  cell_read_barcode(+Cell, +Reader, -Result) is det.
+%
+%   Reads the workpiece in Reader's field of view.  Result is code(Code),
+%   read_error(N, Message) (1: no label in the field, 2: label not
+%   decodable, 3: check digit wrong) or system_error(N, Message) (1: no
+%   answer, 2: not ready, 3: transmission error).  Faults set with
+%   cell_reader_faults/3 apply.
+
+cell_read_barcode(Cell, Reader, Result) :-
+    cell_id(Cell, Id),
+    must_be(atom, Reader),
+    cell_read_barcode_native(Id, Reader, Text),
+    term_string(Result, Text).
+
+%!  cell_reader_faults(+Cell, +Reader, +Faults) is det.
+%
+%   Injects faults into Reader's next reads.  Faults is `none`,
+%   probability(ReadError, SystemError) (each read fails with these
+%   probabilities, repeatable for the cell's seed), or script(Reads), a
+%   list of normal, read_error(N) and system_error(N) that the next reads
+%   follow in order before reading normally again.
+%
+%   @error domain_error(reader_faults, Faults)
+
+cell_reader_faults(Cell, Reader, Faults) :-
+    cell_id(Cell, Id),
+    must_be(atom, Reader),
+    faults_text(Faults, Text),
+    cell_reader_faults_native(Id, Reader, Text).
+
+faults_text(Faults, _) :-
+    var(Faults),
+    !,
+    instantiation_error(Faults).
+faults_text(none, "none") :- !.
+faults_text(probability(Read, System), Text) :-
+    number(Read), number(System),
+    !,
+    format(string(Text), "probability ~w ~w", [Read, System]).
+faults_text(script(Reads), Text) :-
+    is_list(Reads),
+    maplist(scripted_read, Reads, Words),
+    !,
+    atomic_list_concat([script|Words], ' ', Text).
+faults_text(Faults, _) :-
+    domain_error(reader_faults, Faults).
+
+scripted_read(normal, normal).
+scripted_read(read_error(N), Word) :- integer(N), format(atom(Word), "read_error:~d", [N]).
+scripted_read(system_error(N), Word) :- integer(N), format(atom(Word), "system_error:~d", [N]).
+
+%!  cell_workpieces(+Cell, -Workpieces) is det.
+%
+%   Workpieces lists workpiece(Name, Barcode, point(X,Y,Z), Holder) for
+%   every workpiece: its centre now and Holder `free` or carried_by(Arm).
+
+cell_workpieces(Cell, Workpieces) :-
+    cell_id(Cell, Id),
+    cell_workpieces_native(Id, Text),
+    term_string(Workpieces, Text).
+
+%!  cell_add_workpiece(+Cell, +Workpiece) is det.
+%
+%   Adds Workpiece, a term workpiece(Name, Options) as in a description,
+%   e.g. to put a new one on a conveyor.
+%
+%   @error domain_error(cell_item, Workpiece), or domain_error(
+%   cell_device_name, Name) for a name in use
+
+cell_add_workpiece(Cell, Workpiece) :-
+    cell_id(Cell, Id),
+    Workpiece = workpiece(Name, _),
+    !,
+    check_item(Workpiece),
+    cell_record(Id, Present),
+    (   member(Item, Present),
+        collect_name(Item, [device-Name], [])
+    ->  domain_error(cell_device_name, Name)
+    ;   true
+    ),
+    item_line(Workpiece, [Line], []),
+    cell_add_workpiece_native(Id, Line),
+    retract(cell_record(Id, Items)),
+    append(Items, [Workpiece], NewItems),
+    assertz(cell_record(Id, NewItems)).
+cell_add_workpiece(_, Workpiece) :-
+    domain_error(cell_item, Workpiece).
+
+%!  cell_conveyor_speed(+Cell, +Conveyor, -Speed) is det.
+%!  cell_set_conveyor_speed(+Cell, +Conveyor, +Speed) is det.
+%
+%   Gets or sets a conveyor's belt speed in mm/s (0 stops it).
+
+cell_conveyor_speed(Cell, Conveyor, Speed) :-
+    cell_id(Cell, Id),
+    must_be(atom, Conveyor),
+    cell_conveyor_native(Id, Conveyor, Speed).
+
+cell_set_conveyor_speed(Cell, Conveyor, Speed) :-
+    cell_id(Cell, Id),
+    must_be(atom, Conveyor),
+    must_be(number, Speed),
+    (   abs(Speed) =< 1.0e6
+    ->  true
+    ;   domain_error(conveyor_speed, Speed)
+    ),
+    SpeedF is float(Speed),
+    cell_set_conveyor_native(Id, Conveyor, SpeedF).
+
+%!  cell_description(+Cell, -Description) is det.
+%
+%   Description is the list of description terms Cell was opened with,
+%   plus the workpieces added since.
+
+cell_description(Cell, Description) :-
+    cell_id(Cell, Id),
+    cell_record(Id, Description).
+
+%!  cell_regions(+Cell, -Regions) is det.
+%
+%   Regions lists the region(Name, box(X1,Y1,Z1,X2,Y2,Z2)) terms of the
+%   description: the regions critical sections are declared for.
+
+cell_regions(Cell, Regions) :-
+    cell_description(Cell, Description),
+    include([Item]>>(Item = region(_, _)), Description, Regions).
+
+%!  cell_places(+Cell, -Places) is det.
+%
+%   Places lists the place(Name, point(X,Y,Z)) terms of the description.
+
+cell_places(Cell, Places) :-
+    cell_description(Cell, Description),
+    include([Item]>>(Item = place(_, _)), Description, Places).
+
+%!  cell_to_arm(+Cell, +Arm, +CellPoint, -ArmPoint) is det.
+%
+%   ArmPoint is CellPoint, a term point(X,Y,Z) in cell coordinates, in the
+%   base frame of Arm, the frame of its `MP` and `PD` commands.
+%
+%   @error existence_error(arm, Arm)
+
+cell_to_arm(Cell, Arm, CellPoint, point(AX, AY, AZ)) :-
+    must_be(atom, Arm),
+    cell_description(Cell, Description),
+    (   memberchk(arm(Arm, Options), Description)
+    ->  true
+    ;   existence_error(arm, Arm)
+    ),
+    option_or(base(BX, BY, BZ), Options, base(0, 0, 0)),
+    option(yaw(Yaw), Options, 0),
+    (   CellPoint = point(X, Y, Z)
+    ->  maplist(must_be(number), [X, Y, Z])
+    ;   domain_error(cell_point, CellPoint)
+    ),
+    A is -Yaw*pi/180,
+    DX is X - BX, DY is Y - BY,
+    AX is DX*cos(A) - DY*sin(A),
+    AY is DX*sin(A) + DY*cos(A),
+    AZ is Z - BZ.
+
+%!  cell_svg(+Cell, +File) is det.
+%
+%   Writes an SVG picture of Cell from above and from the side, with each
+%   arm's tool path so far and a red cross at each collision.
+
+cell_svg(Cell, File) :-
+    cell_id(Cell, Id),
+    cell_svg_native(Id, views, Text),
+    write_text_file(File, Text).
+
+%!  cell_timeline_svg(+Cell, +File) is det.
+%
+%   Writes an SVG timeline of Cell: a row per arm with a bar per command
+%   that took time, collisions as red lines.
+
+cell_timeline_svg(Cell, File) :-
+    cell_id(Cell, Id),
+    cell_svg_native(Id, timeline, Text),
+    write_text_file(File, Text).
+
+write_text_file(File, Text) :-
+    setup_call_cleanup(
+        open(File, write, Stream, [encoding(utf8)]),
+        write(Stream, Text),
+        close(Stream)).
+
+cell_id(Cell, _) :-
+    var(Cell),
+    !,
+    instantiation_error(Cell).
+cell_id(cell(Id), Id) :-
+    integer(Id),
+    !.
+cell_id(Cell, _) :-
+    type_error(cell, Cell).
+
+
+		 /*******************************
+		 *          DESCRIPTIONS        *
+		 *******************************/
+
+%!  cell_default_description(-Description) is det.
+%
+%   The shipped cell: arm1 at the origin and arm2 700 mm away facing it,
+%   sharing the buffer table between them (critical region
+%   `buffer_zone`).  A conveyor brings workpieces past the barcode reader
+%   to its end at arm1's side (place `pick`); arm1 also reaches the
+%   magazine with three workpieces and a table; arm2 reaches three bins.
+
+cell_default_description(
+    [ arm(arm1, [base(0, 0, 0), yaw(0)]),
+      arm(arm2, [base(700, 0, 0), yaw(180)]),
+      conveyor(conveyor, [from(-350, -300), to(150, -300), height(100),
+                          width(80), speed(100)]),
+      reader(reader, [field(box(-40, -340, 100, 40, -260, 160))]),
+      table(buffer, box(300, -50, 0, 400, 50, 100)),
+      magazine(magazine, box(-230, 200, 0, -70, 300, 100)),
+      table(table, box(100, 200, 0, 250, 350, 100)),
+      bin(bin_a, box(640, -390, 0, 760, -270, 80)),
+      bin(bin_b, box(640, 270, 0, 760, 390, 80)),
+      bin(bin_c, box(870, -290, 0, 990, -170, 80)),
+      workpiece(w1, [at(-200, 250, 115), barcode('A')]),
+      workpiece(w2, [at(-150, 250, 115), barcode('B')]),
+      workpiece(w3, [at(-100, 250, 115), barcode('C')]),
+      region(buffer_zone, box(250, -100, 0, 450, 100, 500)),
+      place(pick, point(135, -300, 115)),
+      place(buffer, point(350, 0, 115)),
+      place(table, point(175, 275, 115)),
+      place(bin_a, point(700, -330, 110)),
+      place(bin_b, point(700, 330, 110)),
+      place(bin_c, point(930, -230, 110))
+    ]).
+
+check_items(Items) :-
+    maplist(check_item, Items),
+    foldl(collect_name, Items, Names, []),
+    msort(Names, Sorted),
+    (   append(_, [Space-Name, Space-Name|_], Sorted)
+    ->  domain_error(cell_device_name, Name)
+    ;   true
+    ).
+
+%   Places and regions have name spaces of their own, so that the place
+%   where workpieces go into bin_a may be called bin_a.
+
+collect_name(Item, [Space-Name|Names], Names) :-
+    arg(1, Item, Name),
+    functor(Item, Kind, _),
+    (   memberchk(Kind, [place, region])
+    ->  Space = Kind
+    ;   Space = device
+    ).
+
+
+check_item(Item) :-
+    (   var(Item)
+    ->  instantiation_error(Item)
+    ;   item_kind(Item, Kind)
+    ->  arg(1, Item, Name),
+        check_name(Name),
+        arg(2, Item, Spec),
+        (   check_spec(Kind, Spec)
+        ->  true
+        ;   domain_error(cell_item, Item)
+        )
+    ;   domain_error(cell_item, Item)
+    ).
+
+item_kind(arm(_, _), arm).
+item_kind(workpiece(_, _), workpiece).
+item_kind(conveyor(_, _), conveyor).
+item_kind(table(_, _), box).
+item_kind(bin(_, _), box).
+item_kind(magazine(_, _), box).
+item_kind(reader(_, _), reader).
+item_kind(region(_, _), box).
+item_kind(place(_, _), point).
+
+check_name(Name) :-
+    must_be(atom, Name),
+    (   atom_codes(Name, [First|Rest]),
+        code_type(First, lower),
+        forall(member(C, Rest), ( code_type(C, csym), C < 128 ))
+    ->  true
+    ;   domain_error(cell_device_name, Name)
+    ).
+
+check_spec(box, Box) :-
+    box_values(Box, _).
+check_spec(point, point(X, Y, Z)) :-
+    maplist(number, [X, Y, Z]).
+check_spec(arm, Options) :-
+    is_list(Options),
+    maplist(arm_option, Options).
+check_spec(workpiece, Options) :-
+    is_list(Options),
+    option(at(_, _, _), Options),
+    maplist(workpiece_option, Options).
+check_spec(conveyor, Options) :-
+    is_list(Options),
+    option(from(_, _), Options),
+    option(to(_, _), Options),
+    maplist(conveyor_option, Options).
+check_spec(reader, Options) :-
+    is_list(Options),
+    option(field(Box), Options),
+    box_values(Box, _).
+
+box_values(box(X1, Y1, Z1, X2, Y2, Z2), Values) :-
+    Values = [X1, Y1, Z1, X2, Y2, Z2],
+    maplist(number, Values),
+    X1 =\= X2, Y1 =\= Y2, Z1 =\= Z2.
+
+arm_option(base(X, Y, Z)) :- maplist(number, [X, Y, Z]).
+arm_option(yaw(A)) :- number(A).
+arm_option(model(rv_m1)).
+arm_option(urdf(File)) :- atomic(File).
+
+workpiece_option(at(X, Y, Z)) :- maplist(number, [X, Y, Z]).
+workpiece_option(size(W, D, H)) :- maplist(positive, [W, D, H]).
+workpiece_option(mass(M)) :- positive(M).
+workpiece_option(barcode(Code)) :-
+    atomic(Code),
+    atom_string(Code, String),
+    String \== "",
+    \+ sub_string(String, _, _, _, "\n").
+
+conveyor_option(from(X, Y)) :- maplist(number, [X, Y]).
+conveyor_option(to(X, Y)) :- maplist(number, [X, Y]).
+conveyor_option(height(Z)) :- number(Z).
+conveyor_option(width(W)) :- positive(W).
+conveyor_option(speed(S)) :- number(S).
+
+positive(X) :- number(X), X > 0.
+
+%   option_or(?Option, +Options, +Default): as option/3 for options of
+%   any arity.
+
+option_or(Option, Options, Default) :-
+    (   memberchk(Option, Options)
+    ->  true
+    ;   Option = Default
+    ).
+
+%   item_line(+Item)// : the canonical line of a physical device; regions
+%   and places stay on the Prolog side.
+
+item_line(arm(Name, Options)) -->
+    { option_or(base(X, Y, Z), Options, base(0, 0, 0)),
+      option(yaw(Yaw), Options, 0),
+      (   option(urdf(File), Options)
+      ->  absolute_file_name(File, Path, [access(read)]),
+          format(atom(Line), "arm ~w ~w ~w ~w ~w ~w", [Name, X, Y, Z, Yaw, Path])
+      ;   format(atom(Line), "arm ~w ~w ~w ~w ~w", [Name, X, Y, Z, Yaw])
+      )
+    },
+    [Line].
+item_line(workpiece(Name, Options)) -->
+    { option(at(X, Y, Z), Options),
+      option_or(size(W, D, H), Options, size(30, 30, 30)),
+      option(mass(M), Options, 0.05),
+      option(barcode(Code), Options, Name),
+      format(atom(Line), "workpiece ~w ~w ~w ~w ~w ~w ~w ~w ~w",
+             [Name, W, D, H, M, X, Y, Z, Code])
+    },
+    [Line].
+item_line(conveyor(Name, Options)) -->
+    { option(from(X1, Y1), Options),
+      option(to(X2, Y2), Options),
+      option(height(H), Options, 100),
+      option(width(W), Options, 80),
+      option(speed(S), Options, 100),
+      format(atom(Line), "conveyor ~w ~w ~w ~w ~w ~w ~w ~w",
+             [Name, X1, Y1, X2, Y2, H, W, S])
+    },
+    [Line].
+item_line(reader(Name, Options)) -->
+    { option(field(Box), Options),
+      box_line(reader, Name, Box, Line)
+    },
+    [Line].
+item_line(table(Name, Box)) --> { box_line(table, Name, Box, Line) }, [Line].
+item_line(bin(Name, Box)) --> { box_line(bin, Name, Box, Line) }, [Line].
+item_line(magazine(Name, Box)) --> { box_line(magazine, Name, Box, Line) }, [Line].
+item_line(region(_, _)) --> [].
+item_line(place(_, _)) --> [].
+
+box_line(Kind, Name, Box, Line) :-
+    box_values(Box, Values),
+    atomic_list_concat([Kind, Name|Values], ' ', Line).
+
+
+		 /*******************************
+		 *           MESSAGES           *
+		 *******************************/
+
+:- multifile prolog:message//1.
+
+prolog:message(error(existence_error(cell, Cell), _)) -->
+    [ 'PROLoop cell ~p is not open (closed, or never opened)'-[Cell] ].

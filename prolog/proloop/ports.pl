@@ -1,0 +1,287 @@
+:- module(proloop_ports,
+          [ connect_port/2,             % +Port, +Device
+            disconnect_port/1,          % +Port
+            port_connection/2,          % ?Port, ?Device
+            connect_cell_ports/2,       % +Cell, -Connections
+            instance_device/2           % +Instance, -Device
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(readutil)).
+:- use_module(library(pairs), [pairs_keys_values/3]).
+:- use_module(objects, [instance_port/2]).
+:- autoload(cell, [cell_arms/2, cell_command/4, cell_description/2,
+                   cell_read_barcode/3]).
+
+/** <module> The ports of a node
+
+A node has four ports, numbered 1..4, as the book's transputer nodes had
+four links to their RS232 lines.  An instance that drives a device is
+created with a port, `Class :: create(Name, Port)`, and the port is
+connected to the device with connect_port/2:
+
+    :- use_module(library(proloop)).
+    :- use_module(library(proloop/cell)).
+
+    ?- cell_open(default, Cell, []),
+       connect_port(1, arm(Cell, arm1)).
+
+A method talks to its instance's device with `port :: Messages`, which
+understands two messages:
+
+  - write_robot(+Command) sends the command text, for an arm a string of
+    the Movemaster command language such as library(proloop/postprocessor)
+    produces, and returns when the device has executed it.
+  - read_robot(-Reply) reads the device's next reply: for an arm the
+    reply line of `WH` or `ER` as a string.
+
+    method(where(Reply)) :-
+        port :: [write_robot("WH"), read_robot(Reply)].
+
+The devices are
+
+  - arm(Cell, Arm): an arm of a simulated cell (library(proloop/cell));
+    commands without a reply line leave nothing to read.
+  - reader(Cell, Reader): a barcode reader of a simulated cell.  It
+    understands the command "RD" (read), whose reply is the reader's
+    result term: code(Code), read_error(N, Message) or system_error(N,
+    Message) (see cell_read_barcode/3).
+  - stream(In, Out): a serial line or socket opened by the program; a
+    command is written to Out as a line ending in CR LF, a reply is the
+    next line read from In, without its line end.
+
+Replies of the cell devices are kept per port, oldest first, until read.
+*/
+
+:- dynamic
+    connection/2,                       % Port, Device
+    pending_reply/2.                    % Port, Reply
+
+%!  connect_port(+Port, +Device) is det.
+%
+%   Connects Port (1..4) to Device, one of arm(Cell, Arm), reader(Cell,
+%   Reader) or stream(In, Out).  Connecting a port again to the device it
+%   is connected to does nothing, so that a program's set-up can be run
+%   twice.
+%
+%   @error domain_error(port, Port) for a port outside 1..4
+%   @error domain_error(port_device, Device) for an unknown kind of device
+%   @error existence_error(arm, Arm), existence_error(reader, Reader)
+%   for a device the cell does not have
+%   @error permission_error(connect, port, Port) if Port is connected to
+%   another device
+
+connect_port(Port, Device) :-
+    must_be_port(Port),
+    must_be_device(Device),
+    with_mutex(proloop_ports,
+               (   connection(Port, Connected)
+               ->  (   Connected == Device
+                   ->  true
+                   ;   throw(error(permission_error(connect, port, Port),
+                                   connected_to(Connected)))
+                   )
+               ;   assertz(connection(Port, Device))
+               )).
+
+%!  disconnect_port(+Port) is det.
+%
+%   Disconnects Port from its device and drops the replies not read yet.
+%   A port that is not connected stays so.
+%
+%   @error domain_error(port, Port) for a port outside 1..4
+
+disconnect_port(Port) :-
+    must_be_port(Port),
+    with_mutex(proloop_ports,
+               ( retractall(connection(Port, _)),
+                 retractall(pending_reply(Port, _))
+               )).
+
+%!  port_connection(?Port, ?Device) is nondet.
+%
+%   True when Port is connected to Device.
+
+port_connection(Port, Device) :-
+    connection(Port, Device).
+
+%!  connect_cell_ports(+Cell, -Connections) is det.
+%
+%   Connects the devices of Cell to the ports of the node in the order of
+%   its description, the arms first and then the readers, starting at
+%   port 1.  Connections is the list of Port-Device pairs made, so that
+%   the program creates each instance with the port of its device.
+%
+%   @error resource_error(ports) if Cell has more than four arms and
+%   readers
+%   @error permission_error(connect, port, Port) if one of the ports is
+%   connected to another device
+
+connect_cell_ports(Cell, Connections) :-
+    cell_description(Cell, Description),
+    findall(arm(Cell, Arm), member(arm(Arm, _), Description), Arms),
+    findall(reader(Cell, Reader), member(reader(Reader, _), Description), Readers),
+    append(Arms, Readers, Devices),
+    length(Devices, Count),
+    (   Count =< 4
+    ->  true
+    ;   resource_error(ports)
+    ),
+    numlist(1, Count, Ports),
+    pairs_keys_values(Connections, Ports, Devices),
+    maplist(connect_port, Ports, Devices).
+
+%!  instance_device(+Instance, -Device) is det.
+%
+%   Device is the device connected to the port of Instance.  This is how
+%   a class finds, say, the cell and arm its instance drives.
+%
+%   @error existence_error(port, Instance) if Instance was created without
+%   a port
+%   @error existence_error(port_connection, Port) if its port is not
+%   connected
+
+instance_device(Instance, Device) :-
+    must_be(atom, Instance),
+    instance_connection(Instance, _Port, Device).
+
+instance_connection(Instance, Port, Device) :-
+    (   instance_port(Instance, Port0)
+    ->  true
+    ;   existence_error(object, Instance)
+    ),
+    (   Port0 == none
+    ->  throw(error(existence_error(port, Instance), port(Instance, none)))
+    ;   connection(Port0, Device0)
+    ->  Port = Port0,
+        Device = Device0
+    ;   throw(error(existence_error(port_connection, Port0), port(Instance, Port0)))
+    ).
+
+must_be_port(Port) :-
+    must_be(integer, Port),
+    (   between(1, 4, Port)
+    ->  true
+    ;   domain_error(port, Port)
+    ).
+
+must_be_device(Device) :-
+    (   var(Device)
+    ->  instantiation_error(Device)
+    ;   Device = arm(Cell, Arm)
+    ->  must_be(atom, Arm),
+        cell_arms(Cell, Arms),
+        (   memberchk(Arm, Arms)
+        ->  true
+        ;   existence_error(arm, Arm)
+        )
+    ;   Device = reader(Cell, Reader)
+    ->  must_be(atom, Reader),
+        cell_description(Cell, Description),
+        (   memberchk(reader(Reader, _), Description)
+        ->  true
+        ;   existence_error(reader, Reader)
+        )
+    ;   Device = stream(In, Out)
+    ->  must_be(stream, In),
+        must_be(stream, Out)
+    ;   domain_error(port_device, Device)
+    ).
+
+
+                 /*******************************
+                 *       PORT :: MESSAGES       *
+                 *******************************/
+
+%   port_send(+Self, +Messages) is what `port :: Messages` in a method
+%   body compiles to: the messages go, one after another, to the device
+%   connected to Self's port.
+
+port_send(Self, Messages) :-
+    (   var(Messages)
+    ->  throw(error(instantiation_error, port(Self, Messages)))
+    ;   is_list(Messages)
+    ->  maplist(port_message(Self), Messages)
+    ;   Messages = [_|_]
+    ->  throw(error(type_error(list, Messages), port(Self, Messages)))
+    ;   port_message(Self, Messages)
+    ).
+
+port_message(Self, Message) :-
+    (   var(Message)
+    ->  throw(error(instantiation_error, port(Self, Message)))
+    ;   Message = write_robot(Command)
+    ->  instance_connection(Self, Port, Device),
+        write_robot(Device, Port, Command)
+    ;   Message = read_robot(Reply)
+    ->  instance_connection(Self, Port, Device),
+        read_robot(Device, Port, Reply0),
+        Reply = Reply0
+    ;   callable(Message)
+    ->  functor(Message, Name, Arity),
+        throw(error(existence_error(method, Name/Arity), port(Self, Message)))
+    ;   throw(error(type_error(callable, Message), port(Self, Message)))
+    ).
+
+write_robot(arm(Cell, Arm), Port, Command) :-
+    must_be(text, Command),
+    cell_command(Cell, Arm, Command, Reply),
+    (   Reply == ""
+    ->  true
+    ;   assertz(pending_reply(Port, Reply))
+    ).
+write_robot(reader(Cell, Reader), Port, Command) :-
+    must_be(text, Command),
+    (   atom_string(Command, "RD")
+    ->  cell_read_barcode(Cell, Reader, Result),
+        assertz(pending_reply(Port, Result))
+    ;   domain_error(reader_command, Command)
+    ).
+write_robot(stream(_In, Out), _Port, Command) :-
+    must_be(text, Command),
+    format(Out, "~w\r\n", [Command]),
+    flush_output(Out).
+
+read_robot(stream(In, _Out), _Port, Reply) :-
+    !,
+    read_line_to_string(In, Line),
+    (   Line == end_of_file
+    ->  Reply = Line
+    ;   split_string(Line, "", "\r", [Reply])
+    ).
+read_robot(_CellDevice, Port, Reply) :-
+    (   retract(pending_reply(Port, Reply0))
+    ->  Reply = Reply0
+    ;   existence_error(robot_reply, Port)
+    ).
+
+
+                 /*******************************
+                 *            MESSAGES          *
+                 *******************************/
+
+:- multifile prolog:message//1.
+
+prolog:message(error(domain_error(port, Port), _)) -->
+    [ '~q is not a port: the ports of a node are 1..4'-[Port] ].
+prolog:message(error(domain_error(port_device, Device), _)) -->
+    [ '~q is not a device: a port connects to arm(Cell, Arm), reader(Cell, Reader) or stream(In, Out)'-[Device] ].
+% The contexts are checked first: an error whose context is unbound must
+% not be taken for a port error.
+prolog:message(error(Formal, Context)) -->
+    { nonvar(Context) },
+    port_problem(Formal, Context).
+prolog:message(error(existence_error(robot_reply, Port), _)) -->
+    [ 'no reply waiting on port ~w: only commands such as WH and ER answer'-[Port] ].
+prolog:message(error(domain_error(reader_command, Command), _)) -->
+    [ 'a barcode reader understands only "RD", not ~q'-[Command] ].
+
+port_problem(permission_error(connect, port, Port), connected_to(Device)) -->
+    [ 'port ~w is connected to ~q already (disconnect_port/1 first)'-[Port, Device] ].
+port_problem(existence_error(port, Instance), port(Instance, none)) -->
+    [ '~q has no port: it was created with create(~q, none); create it with a port 1..4'-[Instance, Instance] ].
+port_problem(existence_error(port_connection, Port), port(Instance, Port)) -->
+    [ 'port ~w of ~q is not connected to a device (see connect_port/2)'-[Port, Instance] ].
+port_problem(existence_error(method, Name/Arity), port(Instance, _)) -->
+    [ 'the port of ~q does not understand ~q; it understands write_robot/1 and read_robot/1'-[Instance, Name/Arity] ].

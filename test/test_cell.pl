@@ -1,0 +1,475 @@
+:- module(test_cell, []).
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(readutil)).
+:- use_module(library(proloop/cell)).
+
+two_arms([ arm(a1, [base(0, 0, 0)]),
+           arm(a2, [base(700, 0, 0), yaw(180)]),
+           table(buffer, box(300, -50, 0, 400, 50, 100)),
+           workpiece(w1, [at(350, 0, 115), barcode(b42)])
+         ]).
+
+%   with_cell(+Description, +Options, -Cell, :Goal): runs Goal with Cell
+%   open, and closes it whatever happens.
+
+with_cell(Description, Options, Cell, Goal) :-
+    setup_call_cleanup(cell_open(Description, Cell, Options),
+                       Goal,
+                       catch(cell_close(Cell), _, true)).
+
+commands(Cell, Arm, Commands) :-
+    forall(member(Command, Commands),
+           cell_command(Cell, Arm, Command, _)).
+
+er(Cell, Arm, State) :-
+    cell_command(Cell, Arm, "ER", State).
+
+near(A, B, Tolerance) :- abs(A - B) =< Tolerance.
+
+test_file(Name, Path) :-
+    tmp_file(Name, Path).
+
+script(C) :-
+    commands(C, arm1, ["SP 7", "MP 300,0,200,-90,0", "GC", "TI 3", "WH", "XX"]),
+    commands(C, arm2, ["MJ 10,0,0,0,0", "GO"]),
+    cell_read_barcode(C, reader, _).
+
+reader_cell(C) :-
+    cell_set_conveyor_speed(C, conveyor, 0),
+    cell_add_workpiece(C, workpiece(n1, [at(0, -300, 116), barcode('4711')])),
+    cell_wait(C, 0.3).
+
+turn(C, Arm, Ready, Go) :-
+    cell_attach(C),
+    cell_command(C, Arm, "SP 9", _),
+    thread_send_message(Ready, ready),
+    thread_get_message(Go, go),
+    cell_command(C, Arm, "MJ 45,0,0,0,0", _),
+    sleep(0.01),
+    cell_command(C, Arm, "MJ 45,0,0,0,0", _),
+    cell_detach(C).
+
+two_thread_turns(C) :-
+    message_queue_create(Ready),
+    message_queue_create(Go),
+    thread_create(turn(C, arm1, Ready, Go), T1, []),
+    thread_create(turn(C, arm2, Ready, Go), T2, []),
+    thread_get_message(Ready, ready),
+    thread_get_message(Ready, ready),
+    thread_send_message(Go, go),
+    thread_send_message(Go, go),
+    thread_join(T1, S1),
+    thread_join(T2, S2),
+    message_queue_destroy(Ready),
+    message_queue_destroy(Go),
+    assertion(S1 == true),
+    assertion(S2 == true),
+    cell_time(C, Time),
+    % each arm turns 90 degrees in 0.75 s; one after the other would take 1.5 s
+    assertion(Time < 0.8).
+
+%   Two attached threads that compute for different wall times between
+%   their commands.
+attached_pair(C) :-
+    message_queue_create(Ready),
+    message_queue_create(Go),
+    thread_create(paced_work(C, arm1, 0.002, Ready, Go), T1, []),
+    thread_create(paced_work(C, arm2, 0.007, Ready, Go), T2, []),
+    thread_get_message(Ready, ready),
+    thread_get_message(Ready, ready),
+    thread_send_message(Go, go),
+    thread_send_message(Go, go),
+    thread_join(T1, true),
+    thread_join(T2, true),
+    message_queue_destroy(Ready),
+    message_queue_destroy(Go).
+
+faulty_reads(C, Results) :-
+    reader_cell(C),
+    cell_reader_faults(C, reader, probability(0.3, 0.2)),
+    length(Results, 40),
+    maplist(cell_read_barcode(C, reader), Results).
+
+paced_work(C, Arm, Pause, Ready, Go) :-
+    cell_attach(C),
+    thread_send_message(Ready, ready),
+    thread_get_message(Go, go),
+    forall(member(Cmd, ["SP 8", "MJ 20,0,0,0,0", "GC", "TI 2", "MJ -20,0,0,0,0", "GO"]),
+           ( cell_command(C, Arm, Cmd, _), sleep(Pause) )),
+    cell_detach(C).
+
+busy_wait(C, Arm) :-
+    cell_arm_state(C, Arm, State),
+    (   memberchk(busy(true), State)
+    ->  true
+    ;   sleep(0.001),
+        busy_wait(C, Arm)
+    ).
+
+signal_stops(C) :-
+    thread_self(Me),
+    thread_create(( cell_command(C, arm1, "SP 0", _),
+                    thread_send_message(Me, started),
+                    catch(cell_command(C, arm1, "MJ 120,0,0,0,0", _), stop, true) ),
+                  T, []),
+    thread_get_message(started),
+    busy_wait(C, arm1),
+    thread_signal(T, throw(stop)),
+    thread_join(T, Status),
+    assertion(Status == true),
+    cell_events(C, Events),
+    assertion(memberchk(event(_, stopped(arm1, "MJ 120,0,0,0,0")), Events)),
+    cell_arm_state(C, arm1, State),
+    assertion(memberchk(busy(false), State)).
+
+collide(C) :-
+    commands(C, arm1, ["SP 9", "MJ 0,-80,70,0,0"]),
+    commands(C, arm2, ["SP 9", "MJ 0,-80,70,0,0"]),
+    cell_events(C, Events),
+    include([event(_, collision(_, _, _))]>>true, Events, Collisions),
+    assertion(Collisions = [event(_, collision(arm1/_, arm2/_, point(_, _, _)))|_]),
+    er(C, arm2, E2),
+    assertion(E2 == "1"),
+    assertion(memberchk(event(_, stopped(arm2, _)), Events)),
+    cell_command(C, arm2, "MJ 0,10,0,0,0", _),
+    cell_events(C, Later),
+    assertion(last(Later, event(_, refused(arm2, "MJ 0,10,0,0,0", 1, _)))).
+
+pick_and_place(C) :-
+    cell_to_arm(C, arm1, point(-200, 250, 115), point(X, Y, Z)),
+    format(string(Pick), "PD 1,~1f,~1f,~1f,-90,0", [X, Y, Z]),
+    commands(C, arm1, ["SP 9", Pick, "PD 2,175,275,160,-90,0",
+                       "PD 3,175,275,116,-90,0", "GO", "MO 1", "GC",
+                       "DW 0,0,60", "MO 2", "MS 3", "GO", "DW 0,0,50"]),
+    cell_wait(C, 0.5),
+    er(C, arm1, E),
+    assertion(E == "0"),
+    cell_workpieces(C, Workpieces),
+    memberchk(workpiece(w1, 'A', point(WX, WY, WZ), Holder), Workpieces),
+    assertion(Holder == free),
+    assertion(near(WX, 175, 1)), assertion(near(WY, 275, 1)), assertion(near(WZ, 115, 1.5)),
+    cell_events(C, Events),
+    assertion(memberchk(event(_, gripped(arm1, w1)), Events)),
+    assertion(memberchk(event(_, released(arm1, w1)), Events)).
+
+:- begin_tests(cell_open).
+
+test(default_cell_has_two_arms) :-
+    with_cell(default, [], C, cell_arms(C, Arms)),
+    assertion(Arms == [arm1, arm2]).
+
+test(list_description) :-
+    two_arms(D),
+    with_cell(D, [mode(fast)], C, cell_arms(C, Arms)),
+    assertion(Arms == [a1, a2]).
+
+test(file_description) :-
+    test_file(cell, File),
+    two_arms(D),
+    setup_call_cleanup(open(File, write, Out),
+                       forall(member(I, D), portray_clause(Out, I)),
+                       close(Out)),
+    with_cell(file(File), [], C, cell_arms(C, Arms)),
+    assertion(Arms == [a1, a2]).
+
+test(default_cell_has_a_region_and_places) :-
+    with_cell(default, [],
+              C, ( cell_regions(C, Regions), cell_places(C, Places) )),
+    assertion(memberchk(region(buffer_zone, box(_,_,_,_,_,_)), Regions)),
+    assertion(memberchk(place(buffer, point(350, 0, 115)), Places)).
+
+test(shipped_urdf_loads_from_a_file) :-
+    module_property(test_cell, file(Here)),
+    file_directory_name(Here, Dir),
+    atom_concat(Dir, '/../native/core/data/rv_m1.urdf', Urdf),
+    with_cell([arm(a, [urdf(Urdf)])], [],
+              C, cell_command(C, a, "WH", Reply)),
+    assertion(Reply == "160.0,0.0,371.0,-90.0,0.0").
+
+test(unbound_description, [error(instantiation_error)]) :-
+    cell_open(_, _, []).
+test(not_a_list, [error(type_error(list, foo))]) :-
+    cell_open(foo, _, []).
+test(unknown_item, [error(domain_error(cell_item, robot(r, [])))]) :-
+    cell_open([robot(r, [])], _, []).
+test(bad_item_options, [error(domain_error(cell_item, workpiece(w, [size(1, 2, 3)])))]) :-
+    cell_open([workpiece(w, [size(1, 2, 3)])], _, []).
+test(bad_name, [error(domain_error(cell_device_name, 'Arm'))]) :-
+    cell_open([arm('Arm', [])], _, []).
+test(duplicate_name, [error(domain_error(cell_device_name, a))]) :-
+    cell_open([arm(a, []), table(a, box(0, 0, 0, 1, 1, 1))], _, []).
+test(flat_box, [error(domain_error(cell_item, table(t, box(0, 0, 0, 1, 1, 0))))]) :-
+    cell_open([table(t, box(0, 0, 0, 1, 1, 0))], _, []).
+test(bad_mode, [error(domain_error(cell_mode, slow))]) :-
+    cell_open([], _, [mode(slow)]).
+test(zero_realtime_factor, [error(domain_error(cell_mode, realtime(0)))]) :-
+    cell_open([], _, [mode(realtime(0))]).
+test(bad_seed, [error(type_error(nonneg, -1))]) :-
+    cell_open([], _, [seed(-1)]).
+test(missing_urdf, [error(existence_error(source_sink, '/nonexistent/arm.urdf'))]) :-
+    cell_open([arm(a, [urdf('/nonexistent/arm.urdf')])], _, []).
+test(bad_urdf, [error(domain_error(cell_description, _), _)]) :-
+    test_file(urdf, File),
+    setup_call_cleanup(open(File, write, Out), write(Out, '<robot name="x"/>'), close(Out)),
+    cell_open([arm(a, [urdf(File)])], _, []).
+test(huge_coordinate, [error(domain_error(cell_description, _), _)]) :-
+    cell_open([arm(a, [base(1.0e7, 0, 0)])], _, []).
+test(unwritable_trace, [error(permission_error(open, source_sink, _), _)]) :-
+    cell_open([], _, [trace('/nonexistent/dir/trace.jsonl')]).
+
+:- end_tests(cell_open).
+
+:- begin_tests(cell_command).
+
+test(where_at_nest) :-
+    with_cell(default, [], C, cell_command(C, arm1, "WH", Reply)),
+    assertion(Reply == "160.0,0.0,371.0,-90.0,0.0").
+
+test(move_then_where) :-
+    with_cell(default, [],
+              C, ( cell_command(C, arm1, "MP 300,100,150,-90,0", R1),
+                     cell_command(C, arm1, 'WH', R2),
+                     er(C, arm1, E) )),
+    assertion(R1 == ""),
+    assertion(R2 == "300.0,100.0,150.0,-90.0,0.0"),
+    assertion(E == "0").
+
+test(motion_takes_simulated_time) :-
+    with_cell(default, [],
+              C, ( cell_command(C, arm1, "SP 9", _),
+                     cell_time(C, T0),
+                     cell_command(C, arm1, "MJ 30,0,0,0,0", _),
+                     cell_time(C, T1) )),
+    assertion(T0 =:= 0),
+    assertion(near(T1, 0.25, 0.011)).
+
+test(malformed_command_is_error_two) :-
+    with_cell(default, [],
+              C, ( cell_command(C, arm1, "MP 1,,x", R),
+                     er(C, arm1, E1),
+                     cell_command(C, arm1, "MP 300,0,150,-90,0", _),
+                     cell_command(C, arm1, "WH", Where),
+                     cell_command(C, arm1, "RS", _),
+                     er(C, arm1, E2) )),
+    assertion(R == ""),
+    assertion(E1 == "2"),
+    assertion(Where == "160.0,0.0,371.0,-90.0,0.0"),
+    assertion(E2 == "0").
+
+test(unreachable_is_error_two) :-
+    with_cell(default, [],
+              C, ( cell_command(C, arm1, "MP 900,0,100,-90,0", _),
+                     er(C, arm1, E) )),
+    assertion(E == "2").
+
+test(undefined_position_is_error_two) :-
+    with_cell(default, [],
+              C, ( cell_command(C, arm1, "MO 17", _), er(C, arm1, E) )),
+    assertion(E == "2").
+
+test(registers_and_straight_lines) :-
+    with_cell(default, [],
+              C, ( commands(C, arm1, ["PD 1,250,-50,100,-90,0", "MO 1",
+                                        "DW 0,0,-40", "HE 2", "MO 1", "MS 2,5,O"]),
+                     cell_command(C, arm1, "WH", Where) )),
+    assertion(Where == "250.0,-50.0,60.0,-90.0,0.0").
+
+test(unknown_arm, [error(existence_error(arm, arm9), _)]) :-
+    with_cell(default, [], C, cell_command(C, arm9, "WH", _)).
+test(unbound_arm, [error(instantiation_error)]) :-
+    with_cell(default, [], C, cell_command(C, _, "WH", _)).
+test(command_not_text, [error(type_error(text, f(x)))]) :-
+    with_cell(default, [], C, cell_command(C, arm1, f(x), _)).
+test(closed_cell, [error(existence_error(cell, C))]) :-
+    cell_open(default, C, []),
+    cell_close(C),
+    cell_command(C, arm1, "WH", _).
+test(close_twice, [error(existence_error(cell, C))]) :-
+    cell_open(default, C, []),
+    cell_close(C),
+    cell_close(C).
+test(never_opened, [error(existence_error(cell, cell(999999)))]) :-
+    cell_command(cell(999999), arm1, "WH", _).
+test(not_a_cell, [error(type_error(cell, foo))]) :-
+    cell_command(foo, arm1, "WH", _).
+
+test(two_threads_move_two_arms_at_once) :-
+    with_cell(default, [], C, two_thread_turns(C)).
+
+test(attached_threads_repeat_their_events) :-
+    with_cell(default, [], C1, ( attached_pair(C1), cell_events(C1, First) )),
+    with_cell(default, [], C2, ( attached_pair(C2), cell_events(C2, Second) )),
+    % the same events at the same times; two threads' commands sent at one
+    % instant may be listed in either order
+    msort(First, Sorted),
+    msort(Second, Sorted),
+    length(First, N),
+    assertion(N > 20).
+
+test(detach_twice_is_harmless) :-
+    with_cell(default, [], C, ( cell_attach(C), cell_detach(C), cell_detach(C) )).
+
+test(attach_to_closed_cell, [error(existence_error(cell, C))]) :-
+    cell_open(default, C, []),
+    cell_close(C),
+    cell_attach(C).
+
+
+test(signal_stops_the_arm) :-
+    with_cell(default, [mode(realtime(1))], C, signal_stops(C)).
+
+
+:- end_tests(cell_command).
+
+:- begin_tests(cell_world).
+
+test(arms_collide_and_stop_with_error_one) :-
+    with_cell(default, [], C, collide(C)).
+
+
+test(arm_hitting_the_floor_collides) :-
+    with_cell([arm(a1, [])], [], C,
+              ( commands(C, a1, ["SP 9", "MJ 0,-120,30,90,0"]),
+                cell_events(C, Events), er(C, a1, E) )),
+    assertion(memberchk(event(_, collision(floor, a1/_, _)), Events)),
+    assertion(E == "1").
+
+test(pick_from_magazine_place_on_table) :-
+    with_cell(default, [], C, pick_and_place(C)).
+
+
+test(conveyor_brings_a_workpiece_to_the_pick_place) :-
+    with_cell(default, [],
+              C, ( cell_add_workpiece(C, workpiece(n1, [at(-300, -300, 116), barcode(x1)])),
+                     cell_conveyor_speed(C, conveyor, Speed),
+                     cell_wait(C, 5),
+                     cell_workpieces(C, Ws),
+                     memberchk(workpiece(n1, x1, point(X, _, _), free), Ws) )),
+    assertion(Speed =:= 100),
+    assertion(near(X, 135, 2)).
+
+test(stopped_conveyor_keeps_still) :-
+    with_cell(default, [],
+              C, ( cell_set_conveyor_speed(C, conveyor, 0),
+                     cell_add_workpiece(C, workpiece(n1, [at(-300, -300, 116)])),
+                     cell_wait(C, 2),
+                     cell_workpieces(C, Ws),
+                     memberchk(workpiece(n1, n1, point(X, _, _), free), Ws) )),
+    assertion(near(X, -300, 1)).
+
+test(absurd_conveyor_speed, [error(domain_error(conveyor_speed, 1.0e9))]) :-
+    with_cell(default, [], C, cell_set_conveyor_speed(C, conveyor, 1.0e9)).
+test(unknown_conveyor, [error(existence_error(conveyor, belt9), _)]) :-
+    with_cell(default, [], C, cell_set_conveyor_speed(C, belt9, 1)).
+test(duplicate_workpiece, [error(domain_error(cell_device_name, w1))]) :-
+    with_cell(default, [], C, cell_add_workpiece(C, workpiece(w1, [at(0, 0, 500)]))).
+test(bad_workpiece, [error(domain_error(cell_item, workpiece(n, [])))]) :-
+    with_cell(default, [], C, cell_add_workpiece(C, workpiece(n, []))).
+
+test(wait_lets_time_pass) :-
+    with_cell(default, [], C, ( cell_wait(C, 1.5), cell_time(C, T) )),
+    assertion(near(T, 1.5, 0.011)).
+
+test(arm_state) :-
+    with_cell(default, [], C, cell_arm_state(C, arm2, State)),
+    assertion(State = [joints(0.0, 90.0, -90.0, -90.0, 0.0), pose(_, _, _, _, _),
+                       gripper(open), error(0), speed(4), busy(false)]).
+
+test(cell_to_arm_turns_into_the_base_frame) :-
+    with_cell(default, [], C, cell_to_arm(C, arm2, point(700, -330, 110), P)),
+    P = point(X, Y, Z),
+    assertion(near(X, 0, 1e-9)), assertion(near(Y, 330, 1e-9)), assertion(Z =:= 110).
+
+:- end_tests(cell_world).
+
+:- begin_tests(cell_reader).
+
+
+test(reads_the_workpiece_in_its_field) :-
+    with_cell(default, [], C, ( reader_cell(C), cell_read_barcode(C, reader, R) )),
+    assertion(R == code('4711')).
+
+test(empty_field_is_read_error_one) :-
+    with_cell(default, [], C, cell_read_barcode(C, reader, R)),
+    assertion(R = read_error(1, _)).
+
+test(scripted_faults) :-
+    with_cell(default, [],
+              C, ( reader_cell(C),
+                     cell_reader_faults(C, reader, script([system_error(2), read_error(3), normal])),
+                     maplist(cell_read_barcode(C, reader), [R1, R2, R3, R4]) )),
+    assertion(R1 = system_error(2, _)),
+    assertion(R2 = read_error(3, _)),
+    assertion(R3 == code('4711')),
+    assertion(R4 == code('4711')).
+
+test(probable_faults_repeat_for_a_seed) :-
+    with_cell(default, [seed(5)], C1, faulty_reads(C1, First)),
+    with_cell(default, [seed(5)], C2, faulty_reads(C2, Second)),
+    assertion(First == Second),
+    include(==(code('4711')), First, Good),
+    length(Good, N),
+    assertion((N > 5, N < 35)).
+
+test(reads_are_events) :-
+    with_cell(default, [], C, ( cell_read_barcode(C, reader, _), cell_events(C, Es) )),
+    assertion(Es = [event(_, read(reader, read_error(1, _)))]).
+
+test(bad_faults, [error(domain_error(reader_faults, sometimes))]) :-
+    with_cell(default, [], C, cell_reader_faults(C, reader, sometimes)).
+test(impossible_probability, [error(domain_error(reader_faults, _), _)]) :-
+    with_cell(default, [], C, cell_reader_faults(C, reader, probability(0.9, 0.9))).
+test(unknown_error_code, [error(domain_error(reader_faults, _), _)]) :-
+    with_cell(default, [], C, cell_reader_faults(C, reader, script([read_error(9)]))).
+test(unknown_reader, [error(existence_error(reader, r9), _)]) :-
+    with_cell(default, [], C, cell_read_barcode(C, r9, _)).
+
+:- end_tests(cell_reader).
+
+:- begin_tests(cell_record).
+
+
+test(events_in_order) :-
+    with_cell(default, [], C, ( script(C), cell_events(C, Es), cell_events(C, 3, Tail) )),
+    Es = [event(0.0, finished(arm1, "SP 7", "")),
+          event(0.0, started(arm1, "MP 300,0,200,-90,0"))|_],
+    assertion(memberchk(event(_, refused(arm1, "XX", 2, _)), Es)),
+    assertion(append(_, Tail, Es)),
+    length(Tail, NT), length(Es, NE),
+    assertion(NT =:= NE - 3).
+
+test(realtime_gives_the_events_of_fast_mode) :-
+    with_cell(default, [], C1, ( script(C1), cell_events(C1, Fast) )),
+    with_cell(default, [mode(realtime(25))], C2, ( script(C2), cell_events(C2, Real) )),
+    assertion(Fast == Real).
+
+test(trace_is_json_lines) :-
+    test_file(trace, File),
+    with_cell(default, [trace(File)], C, ( script(C), cell_events(C, Es) )),
+    read_file_to_string(File, Text, []),
+    split_string(Text, "\n", "", Lines0),
+    exclude(==(""), Lines0, Lines),
+    length(Es, N),
+    assertion(length(Lines, N)),
+    Lines = [First|_],
+    assertion(sub_string(First, 0, _, _, "{\"time\":0.000,\"event\":\"finished\"")).
+
+test(svg_pictures) :-
+    test_file(views, Views),
+    test_file(timeline, Timeline),
+    with_cell(default, [], C, ( script(C), cell_svg(C, Views), cell_timeline_svg(C, Timeline) )),
+    read_file_to_string(Views, V, []),
+    read_file_to_string(Timeline, T, []),
+    assertion(sub_string(V, 0, _, _, "<svg")),
+    assertion(sub_string(V, _, _, _, "arm1 tool path")),
+    assertion(sub_string(T, _, _, _, "MP 300,0,200,-90,0")).
+
+test(description_keeps_added_workpieces) :-
+    with_cell(default, [],
+              C, ( cell_add_workpiece(C, workpiece(n1, [at(0, -300, 116)])),
+                     cell_description(C, D) )),
+    assertion(last(D, workpiece(n1, _))).
+
+:- end_tests(cell_record).

@@ -1,0 +1,339 @@
+/*  Tests of the class library (library(proloop/classes)) against the
+    default simulated cell.
+*/
+:- module(test_classes, []).
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(proloop)).
+:- use_module(library(proloop/classes)).
+:- use_module(library(proloop/cell)).
+
+%   with_cell(-Cell, +Objects, :Goal) runs Goal with the default cell
+%   open, its devices on ports 1 (arm1), 2 (arm2) and 3 (reader), and the
+%   objects Class-Name-Port created; it removes all of that afterwards.
+with_cell(Cell, Objects, Goal) :-
+    setup_call_cleanup(( free_ports,
+                         cell_open(default, Cell, [mode(fast)]),
+                         connect_cell_ports(Cell, _),
+                         maplist(create_object, Objects) ),
+                       Goal,
+                       ( maplist(destroy_object, Objects),
+                         free_ports,
+                         catch(cell_close(Cell), _, true) )).
+
+with_objects(Objects, Goal) :-
+    setup_call_cleanup(maplist(create_object, Objects),
+                       Goal,
+                       maplist(destroy_object, Objects)).
+
+create_object(Class-Name-Port) :-
+    Class :: create(Name, Port).
+
+destroy_object(_-Name-_) :-
+    catch(Name :: destroy, _, true).
+
+free_ports :-
+    forall(between(1, 4, Port), disconnect_port(Port)).
+
+message_text(Term, Text) :-
+    phrase('$messages':translate_message(Term), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)).
+
+near(point(X1, Y1, Z1), point(X2, Y2, Z2)) :-
+    abs(X1 - X2) =< 1.0,
+    abs(Y1 - Y2) =< 1.0,
+    abs(Z1 - Z2) =< 1.0.
+
+:- begin_tests(environment_model).
+
+test(hierarchy) :-
+    forall(member(Class, [workpiece, conveyor, table, bin, magazine]),
+           with_objects([Class-tc_model-none],
+                        assertion(instance_of(tc_model, environment_model)))),
+    with_objects([barcode_reader-tc_sensor-none, rv_m1-tc_robot-none,
+                  planning-tc_planner-none],
+                 ( assertion(instance_of(tc_sensor, sensor)),
+                   assertion(instance_of(tc_robot, robot)),
+                   assertion(a_kind_of(tc_planner, planning)) )).
+
+test(from_cell_unknown_device, [throws(error(existence_error(cell_device, nowhere), _))]) :-
+    with_cell(Cell, [bin-tc_bin-none], tc_bin :: from_cell(Cell, nowhere)).
+
+test(from_cell_box, [Box == box(640, -390, 0, 760, -270, 80)]) :-
+    with_cell(Cell, [bin-tc_bin-none],
+              tc_bin :: [from_cell(Cell, bin_a), get_val(box, Box)]).
+
+test(put_take_contents, [Contents == [tc_w2]]) :-
+    with_objects([magazine-tc_mag-none, workpiece-tc_w1-none, workpiece-tc_w2-none],
+                 ( tc_mag :: [put(tc_w1), put(tc_w2), put(tc_w1)],
+                   tc_w1 :: get_val(holder, Holder),
+                   assertion(Holder == tc_mag),
+                   tc_mag :: next(First),
+                   assertion(First == tc_w1),
+                   tc_mag :: [take(tc_w1), contents(Contents)] )).
+
+test(take_absent, [throws(error(existence_error(model_content, tc_w9), _))]) :-
+    with_objects([magazine-tc_mag-none], tc_mag :: take(tc_w9)).
+
+test(empty_magazine, [fail]) :-
+    with_objects([magazine-tc_mag-none], tc_mag :: next(_)).
+
+test(table_grid, [Points == [point(150, 250, 116), point(200, 250, 116),
+                             point(150, 300, 116), point(200, 300, 116)]]) :-
+    with_cell(Cell, [(table)-tc_table-none],
+              ( tc_table :: from_cell(Cell, table),
+                findall(P, ( member(W, [a, b, c, d]),
+                             tc_table :: [drop_point(P), put(W)] ),
+                        Points0),
+                maplist([point(X, Y, Z), point(XI, YI, ZI)]>>
+                            ( XI is round(X), YI is round(Y), ZI is round(Z) ),
+                        Points0, Points),
+                catch(tc_table :: drop_point(_), error(resource_error(table_space), _),
+                      Full = true),
+                assertion(Full == true) )).
+
+test(bin_accepts) :-
+    with_objects([bin-tc_bin-none],
+                 ( tc_bin :: set_val(codes, ['A', 'C']),
+                   assertion(tc_bin :: accepts('C')),
+                   assertion(\+ tc_bin :: accepts('B')) )).
+
+test(conveyor) :-
+    with_cell(Cell, [conveyor-tc_belt-none],
+              ( tc_belt :: [from_cell(Cell, conveyor), end_point(End), start_point(Start),
+                            travel_time(point(-330, -300, 116), point(0, -300, 116), T)],
+                assertion(near(End, point(135, -300, 115))),
+                assertion(near(Start, point(-330, -300, 116))),
+                assertion(abs(T - 3.3) < 1.0e-6) )).
+
+test(workpiece_from_cell, [At == point(-200, 250, 115)]) :-
+    with_cell(Cell, [workpiece-tc_w-none],
+              tc_w :: [from_cell(Cell, w1), get_val(at, At)]).
+
+test(workpiece_bad_point, [throws(error(domain_error(cell_point, here), _))]) :-
+    with_objects([workpiece-tc_w-none], tc_w :: located(here)).
+
+test(workpiece_identified, [Code == 'B']) :-
+    with_objects([workpiece-tc_w-none], tc_w :: [identified('B'), get_val(code, Code)]).
+
+:- end_tests(environment_model).
+
+:- begin_tests(barcode_reader).
+
+test(read_code, [Result == code('4711')]) :-
+    with_cell(Cell, [barcode_reader-tc_reader-3],
+              ( cell_set_conveyor_speed(Cell, conveyor, 0),
+                cell_add_workpiece(Cell, workpiece(n1, [at(0, -300, 116), barcode('4711')])),
+                cell_wait(Cell, 0.3),
+                tc_reader :: read(Result) )).
+
+test(read_nothing, [Result = read_error(1, _)]) :-
+    with_cell(_, [barcode_reader-tc_reader-3], tc_reader :: read(Result)).
+
+test(retries, [Result-Reads-Failed == code('4711')-3-2]) :-
+    with_cell(Cell, [barcode_reader-tc_reader-3],
+              ( cell_set_conveyor_speed(Cell, conveyor, 0),
+                cell_add_workpiece(Cell, workpiece(n1, [at(0, -300, 116), barcode('4711')])),
+                cell_wait(Cell, 0.3),
+                cell_reader_faults(Cell, reader, script([read_error(2), system_error(1)])),
+                tc_reader :: [read_retrying(5, Result, Failures), statistics(Reads, Failed)] )),
+    Failures = [read_error(2, T1), system_error(1, T2)],
+    assertion(string(T1)),
+    assertion(string(T2)).
+
+test(retries_exhausted) :-
+    with_cell(_, [barcode_reader-tc_reader-3],
+              tc_reader :: read_retrying(2, Result, Failures)),
+    assertion(Result = read_error(1, _)),
+    assertion(Failures = [read_error(1, _), read_error(1, _)]).
+
+test(retries_not_positive, [throws(error(type_error(positive_integer, 0), _))]) :-
+    with_cell(_, [barcode_reader-tc_reader-3], tc_reader :: read_retrying(0, _, _)).
+
+test(reader_without_port, [throws(error(existence_error(port, tc_reader), _))]) :-
+    with_objects([barcode_reader-tc_reader-none], tc_reader :: read(_)).
+
+:- end_tests(barcode_reader).
+
+:- begin_tests(rv_m1).
+
+test(where_and_position, [Pose-Point == pose(160.0, 0.0, 371.0, -90.0, 0.0)-point(540.0, 0.0, 371.0)]) :-
+    with_cell(_, [rv_m1-tc_arm-2], tc_arm :: [where(Pose), position(Point0)]),
+    Point0 = point(X, Y, Z),
+    Xr is round(X*10)/10.0, Yr is round(Y*10)/10.0 + 0.0, Zr is round(Z*10)/10.0,
+    Point = point(Xr, Yr, Zr).
+
+test(speed, [Speed == 7]) :-
+    with_cell(Cell, [rv_m1-tc_arm-1],
+              ( tc_arm :: [speed(7), get_val(speed, Speed)],
+                cell_arm_state(Cell, arm1, State),
+                assertion(memberchk(speed(7), State)) )).
+
+test(speed_out_of_range, [throws(error(domain_error(rvm1_speed, 12), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-1], tc_arm :: speed(12)).
+
+test(move_to_point) :-
+    with_cell(_, [rv_m1-tc_arm-2],
+              ( tc_arm :: [speed(9), move(point(400, 100, 200)), position(P)],
+                assertion(near(P, point(400, 100, 200))) )).
+
+test(define_and_move_straight) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( tc_arm :: [ speed(9), define(1, pose(250, 0, 250, -90, 0)),
+                            define(2, point(250, 100, 250)), move(1), move_straight(2),
+                            where(pose(X, Y, Z, _, _)) ],
+                assertion(near(point(X, Y, Z), point(250, 100, 250))) )).
+
+test(move_straight_to_point) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( tc_arm :: [speed(9), move(point(250, 150, 250)),
+                           move_straight(point(250, 150, 180)), position(P)],
+                assertion(near(P, point(250, 150, 180))) )).
+
+test(unreachable, [throws(error(rvm1_error(tc_arm, 2, "MP 900.0,0.0,100.0,-90.0,0.0"), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-1], tc_arm :: move(pose(900, 0, 100, -90, 0))).
+
+test(reset_clears_error, [State == 0]) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( catch(tc_arm :: move(pose(900, 0, 100, -90, 0)), error(rvm1_error(_, 2, _), _), true),
+                tc_arm :: [error_state(Before), reset, error_state(State)],
+                assertion(Before == 2) )).
+
+test(bad_target, [throws(error(domain_error(rvm1_target, somewhere), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-1], tc_arm :: move(somewhere)).
+
+test(port_on_reader, [throws(error(domain_error(rvm1_device, reader(_, reader)), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-3], tc_arm :: position(_)).
+
+test(nest) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( tc_arm :: [speed(9), move(point(250, 0, 200)), nest, where(Pose)],
+                assertion(Pose == pose(160.0, 0.0, 371.0, -90.0, 0.0)) )).
+
+test(pick_and_place) :-
+    with_cell(Cell, [rv_m1-tc_arm-1, workpiece-tc_w1-none, magazine-tc_mag-none,
+                     (table)-tc_table-none],
+              ( tc_w1 :: from_cell(Cell, w1),
+                tc_mag :: [from_cell(Cell, magazine), put(tc_w1)],
+                tc_table :: from_cell(Cell, table),
+                tc_arm :: [speed(9), pick(tc_w1), holding(Held)],
+                assertion(Held == tc_w1),
+                tc_w1 :: get_val(holder, Holder),
+                assertion(Holder == tc_arm),
+                tc_mag :: contents(InMagazine),
+                assertion(InMagazine == []),
+                tc_arm :: [place(tc_table), holding(After)],
+                assertion(After == none),
+                tc_table :: contents(OnTable),
+                assertion(OnTable == [tc_w1]),
+                cell_wait(Cell, 0.5),
+                cell_workpieces(Cell, Positions),
+                memberchk(workpiece(w1, _, point(X, Y, _), free), Positions),
+                tc_w1 :: get_val(at, point(MX, MY, _)),
+                assertion(near(point(X, Y, 0), point(MX, MY, 0))) )).
+
+test(place_at_cell_place) :-
+    with_cell(Cell, [rv_m1-tc_arm-1, workpiece-tc_w1-none],
+              ( tc_w1 :: from_cell(Cell, w1),
+                tc_arm :: [speed(9), pick(tc_w1), place(table)],
+                cell_wait(Cell, 0.5),
+                cell_workpieces(Cell, Positions),
+                memberchk(workpiece(w1, _, point(X, Y, _), free), Positions),
+                assertion(near(point(X, Y, 0), point(175, 275, 0))) )).
+
+test(place_holding_nothing, [throws(error(existence_error(held_workpiece, tc_arm), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-1], tc_arm :: place(table)).
+
+test(pick_unknown_location, [throws(error(existence_error(workpiece_location, tc_w), _))]) :-
+    with_cell(_, [rv_m1-tc_arm-1, workpiece-tc_w-none], tc_arm :: pick(tc_w)).
+
+test(region_entered_and_left) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( thread_self(Me),
+                tc_arm :: [speed(9), move(point(350, 0, 200))],
+                critical_queue(buffer_zone, Inside, _),
+                assertion(Inside == Me),
+                tc_arm :: get_val(sections, Held),
+                assertion(Held == [buffer_zone]),
+                tc_arm :: move_straight(point(350, 0, 150)),
+                critical_queue(buffer_zone, Still, _),
+                assertion(Still == Me),
+                tc_arm :: move(point(250, 150, 250)),
+                critical_queue(buffer_zone, Outside, _),
+                assertion(Outside == none) )).
+
+test(region_passed_through) :-
+    with_cell(_, [rv_m1-tc_arm-2],
+              ( tc_arm :: [speed(9), move(point(400, -150, 200))],
+                % from y = -150 to y = 150 the path crosses the buffer zone
+                tc_arm :: move(point(400, 150, 200)),
+                critical_queue(buffer_zone, Holder, _),
+                assertion(Holder == none),
+                tc_arm :: get_val(sections, Held),
+                assertion(Held == []) )).
+
+test(region_waits_for_other_arm) :-
+    with_cell(_, [rv_m1-tc_arm1-1, rv_m1-tc_arm2-2],
+              ( tc_arm1 :: [speed(9), move(point(350, 0, 200))],
+                thread_self(Me),
+                thread_create(tc_arm2 :: [speed(9), move(point(350, 0, 250)),
+                                          move(point(450, 150, 250))],
+                              Other, []),
+                wait_for_request(buffer_zone),
+                critical_queue(buffer_zone, Holder, Waiting),
+                assertion(Holder == Me),
+                assertion(Waiting == [Other]),
+                tc_arm1 :: move(point(250, 150, 250)),
+                thread_join(Other, Status),
+                assertion(Status == true),
+                tc_arm2 :: get_val(section_waits, Waits),
+                assertion(Waits == 1) )).
+
+test(sections_off) :-
+    with_cell(_, [rv_m1-tc_arm-1],
+              ( tc_arm :: [set_val(critical_sections, off), speed(9), move(point(350, 0, 200))],
+                critical_queue(buffer_zone, Holder, _),
+                assertion(Holder == none),
+                tc_arm :: move(point(250, 150, 250)) )).
+
+test(collision_raises, [throws(error(rvm1_error(_, 1, _), _))]) :-
+    with_cell(_, [rv_m1-tc_arm1-1, rv_m1-tc_arm2-2],
+              ( tc_arm1 :: set_val(critical_sections, off),
+                tc_arm2 :: set_val(critical_sections, off),
+                tc_arm1 :: [speed(9), move(point(380, 0, 200))],
+                tc_arm2 :: [speed(9), move(point(320, 0, 200))] )).
+
+test(messages) :-
+    message_text(error(rvm1_error(r1, 1, "MP 1,2,3"), _), T1),
+    assertion(sub_string(T1, _, _, _, "error state 1 (collision)")),
+    message_text(error(existence_error(held_workpiece, r1), place(table)), T2),
+    assertion(sub_string(T2, _, _, _, "holds no workpiece")),
+    message_text(error(existence_error(workpiece_location, w), _), T3),
+    assertion(sub_string(T3, _, _, _, "does not know where")).
+
+:- end_tests(rv_m1).
+
+%   wait_for_request(+Section) waits up to two seconds for a request to
+%   queue up for Section.
+wait_for_request(Section) :-
+    between(1, 2000, _),
+    (   critical_queue(Section, _, [_|_])
+    ->  !
+    ;   sleep(0.001),
+        fail
+    ).
+
+:- begin_tests(planning).
+
+test(plan, [Plan == [slot(a, 1, 0, 3), slot(b, 1, 3, 5)]]) :-
+    with_objects([planning-tc_planner-none],
+                 tc_planner :: [add_task(task(a, 3)), add_task(task(b, 2)), plan(Plan)]).
+
+test(bad_task, [throws(error(domain_error(task, job), _))]) :-
+    with_objects([planning-tc_planner-none], tc_planner :: add_task(job)).
+
+test(negative_time, [throws(error(type_error(nonneg, -1), _))]) :-
+    with_objects([planning-tc_planner-none], tc_planner :: add_task(task(a, -1))).
+
+:- end_tests(planning).
