@@ -1,5 +1,6 @@
 :- module(test_gantt, []).
 :- use_module(library(plunit)).
+:- use_module(lib/text_files).
 :- use_module(library(lists)).
 :- use_module(library(readutil)).
 :- use_module(library(proloop/schedule)).
@@ -23,13 +24,6 @@ with_tmp_file(Ext, Path, Goal) :-
         ( close(Out), Goal ),
         ( exists_file(Path) -> delete_file(Path) ; true )).
 
-with_lines(Lines, Path, Goal) :-
-    setup_call_cleanup(
-        ( tmp_file_stream(text, Path, Out),
-          forall(member(L, Lines), format(Out, "~w~n", [L])),
-          close(Out) ),
-        Goal,
-        delete_file(Path)).
 
 :- begin_tests(gantt).
 
@@ -149,7 +143,7 @@ test(deadlock) :-
     contains(Text, "deadlocks").
 
 test(read_error) :-
-    with_lines(["at(a, 1).", "at(b, x)."], File,
+    with_lines_file(["at(a, 1).", "at(b, x)."], File,
                catch(read_allocation(File, _), E, true)),
     E = error(syntax_error(allocation(at(b, x))), file(_, 2, _, _)).
 

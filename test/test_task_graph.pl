@@ -1,5 +1,6 @@
 :- module(test_task_graph, []).
 :- use_module(library(plunit)).
+:- use_module(lib/text_files).
 :- use_module(library(lists)).
 :- use_module(library(proloop/task_graph)).
 
@@ -11,16 +12,6 @@
 stg(Name, Path) :-
     absolute_file_name(stg_data(Name), Path, [access(read)]).
 
-%   with_file(+Lines, -Path, :Goal) runs Goal with Path naming a
-%   temporary file holding Lines.
-
-with_file(Lines, Path, Goal) :-
-    setup_call_cleanup(
-        ( tmp_file_stream(text, Path, Out),
-          forall(member(L, Lines), format(Out, "~w~n", [L])),
-          close(Out) ),
-        Goal,
-        delete_file(Path)).
 
 contains(Text, Part) :-
     sub_string(Text, _, _, _, Part),
@@ -31,7 +22,7 @@ error_text(Error, Text) :-
     with_output_to(string(Text), print_message_lines(current_output, '', Lines)).
 
 stg_error(Lines, Line, Reason, Text) :-
-    with_file(Lines, Path,
+    with_lines_file(Lines, Path,
               catch(read_stg(Path, _), E, true)),
     E = error(syntax_error(task_graph(Reason)), file(File, Line, _, _)),
     File == Path,
@@ -55,7 +46,7 @@ test(random_50) :-
     numlist(1, 50, Ids).
 
 test(good_small) :-
-    with_file([ "2", "0 0 0", "1 5 1 0", "2 3 1 1", "3 0 1 2", "# info" ], Path,
+    with_lines_file([ "2", "0 0 0", "1 5 1 0", "2 3 1 1", "3 0 1 2", "# info" ], Path,
               read_stg(Path, P)),
     P == problem([task(1, 5), task(2, 3)], [prec(1, 2)]).
 
@@ -89,7 +80,7 @@ test(empty) :-
     stg_error([ "# nothing" ], 1, empty_file, _).
 
 test(cycle) :-
-    with_file([ "3", "0 0 0", "1 5 2 0 3", "2 3 1 1", "3 2 1 2", "4 0 1 3" ],
+    with_lines_file([ "3", "0 0 0", "1 5 2 0 3", "2 3 1 1", "3 2 1 2", "4 0 1 3" ],
               Path, catch(read_stg(Path, _), E, true)),
     E = error(domain_error(acyclic_precedence, Cycle), _),
     Cycle = [First|_],
@@ -153,13 +144,13 @@ schedule_in([ "% the book's layout",
 
 test(read) :-
     schedule_in(Lines),
-    with_file(Lines, Path, read_schedule_in(Path, Problem, P)),
+    with_lines_file(Lines, Path, read_schedule_in(Path, Problem, P)),
     P == 2,
     Problem == problem([task(a, 10), task(b, 10), task(c, 25), task(d, 5)],
                        [prec(a, c), prec(b, c), prec(c, d)]).
 
 in_error(Lines, Line, Reason) :-
-    with_file(Lines, Path, catch(read_schedule_in(Path, _, _), E, true)),
+    with_lines_file(Lines, Path, catch(read_schedule_in(Path, _, _), E, true)),
     E = error(syntax_error(task_graph(Reason)), file(Path, Line, _, _)).
 
 test(unknown_task_in_pair) :-
@@ -189,7 +180,7 @@ test(short) :-
     in_error([ "[a].", "[]." ], 2, missing_header_lines).
 
 test(cycle) :-
-    with_file([ "[a, b].", "[a, b].", "1.", "0.", "[1-[a, b]].", "(a, b)", "(b, a)" ],
+    with_lines_file([ "[a, b].", "[a, b].", "1.", "0.", "[1-[a, b]].", "(a, b)", "(b, a)" ],
               Path, catch(read_schedule_in(Path, _, _), E, true)),
     E = error(domain_error(acyclic_precedence, Cycle), _),
     memberchk(Cycle, [[a, b, a], [b, a, b]]).
