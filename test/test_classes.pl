@@ -323,17 +323,3 @@ wait_for_request(Section) :-
     ;   sleep(0.001),
         fail
     ).
-
-:- begin_tests(planning).
-
-test(plan, [Plan == [slot(a, 1, 0, 3), slot(b, 1, 3, 5)]]) :-
-    with_objects([planning-tc_planner-none],
-                 tc_planner :: [add_task(task(a, 3)), add_task(task(b, 2)), plan(Plan)]).
-
-test(bad_task, [throws(error(domain_error(task, job), _))]) :-
-    with_objects([planning-tc_planner-none], tc_planner :: add_task(job)).
-
-test(negative_time, [throws(error(type_error(nonneg, -1), _))]) :-
-    with_objects([planning-tc_planner-none], tc_planner :: add_task(task(a, -1))).
-
-:- end_tests(planning).

@@ -51,6 +51,13 @@ test(simple_cell) :-
                     ["Table holds [w1,w2,w3] (model) and [w1,w2,w3] (cell)",
                      "All workpieces moved"]).
 
+test(plan_and_schedule) :-
+    runs_and_prints('plan_and_schedule.pl',
+                    ["c_aside transfer(c,north_table)", "after [b,c_aside]",
+                     "(optimal, lower bound", "Allocation: [at(",
+                     "The run in the simulated cell", "Collisions: 0; goals not met: []",
+                     "The tables hold what the goal says"]).
+
 test(sorting_cell) :-
     runs_and_prints('sorting_cell.pl',
                     ["p1 read A", "p6 into bin_b", "sorted:     6 of 6",

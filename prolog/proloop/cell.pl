@@ -223,7 +223,20 @@ cell_command(Cell, Arm, Command, Reply) :-
 cell_attach(Cell) :-
     cell_id(Cell, Id),
     cell_attach_native(Id),
-    thread_at_exit(catch(cell_detach_native(Id), _, true)).
+    detach_at_exit(Id).
+
+%   A thread that attaches again and again gets one exit hook per cell.
+detach_at_exit(Id) :-
+    (   nb_current('$proloop_detach_at_exit', Ids),
+        memberchk(Id, Ids)
+    ->  true
+    ;   (   nb_current('$proloop_detach_at_exit', Ids0)
+        ->  true
+        ;   Ids0 = []
+        ),
+        nb_setval('$proloop_detach_at_exit', [Id|Ids0]),
+        thread_at_exit(catch(cell_detach_native(Id), _, true))
+    ).
 
 cell_detach(Cell) :-
     cell_id(Cell, Id),

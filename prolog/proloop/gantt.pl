@@ -39,7 +39,9 @@ finished the task before it and all its predecessors have finished.
 %   the end of the row, and a time ruler below.  The chart is scaled to
 %   the terminal width, or to width(Columns) when given.  It has a row
 %   for every processor a task uses, or processors(N) rows when given
-%   (a schedule may leave processors unused).
+%   (a schedule may leave processors unused).  Rows are labelled P1,
+%   P2, ... or by the names of row_names(Names), one per processor (the
+%   robots a planner allocated the tasks to, for instance).
 
 gantt(Schedule) :-
     gantt(Schedule, []).
@@ -54,11 +56,13 @@ gantt(Schedule, Options) :-
     plural(Processors, Plural),
     format("Length ~w (~w, lower bound ~w) on ~d processor~a~n",
            [Length, Status, Lower, Processors, Plural]),
-    RowWidth is max(10, Width - 16),
+    row_labels(Options, Processors, Labels, LabelWidth),
+    Column is max(5, LabelWidth + 1),
+    RowWidth is max(10, Width - Column - 11),
     Scale is RowWidth / max(1, Length),
-    forall(between(1, Processors, P),
-           processor_row(P, Slots, Length, Scale, RowWidth)),
-    ruler(Length, Scale, RowWidth).
+    forall(nth1(P, Labels, Label),
+           processor_row(P, Label, Column, Slots, Length, Scale, RowWidth)),
+    ruler(Column, Length, Scale, RowWidth).
 
 plural(1, '') :- !.
 plural(_, s).
@@ -88,12 +92,37 @@ schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options) :-
 max_processor(slot(_, P, _, _), M0, M) :-
     M is max(M0, P).
 
+%   row_labels(+Options, +Processors, -Labels, -Width): the label of
+%   each row and the length of the longest.
+row_labels(Options, Processors, Labels, Width) :-
+    (   option(row_names(Names), Options)
+    ->  must_be(list, Names),
+        length(Names, Count),
+        (   Count >= Processors
+        ->  length(Labels, Processors),
+            append(Labels0, _, Names),
+            length(Labels0, Processors),
+            maplist(format_atom('~w'), Labels0, Labels)
+        ;   domain_error(row_names_for(Processors), Names)
+        )
+    ;   numlist(1, Processors, Numbers),
+        maplist(format_atom('P~w'), Numbers, Labels)
+    ),
+    foldl(longer, Labels, 0, Width).
+
+format_atom(Format, Argument, Atom) :-
+    format(atom(Atom), Format, [Argument]).
+
+longer(Atom, W0, W) :-
+    atom_length(Atom, L),
+    W is max(W0, L).
+
 %   A row is a list of characters, idle ('.') by default; each slot
 %   writes '|' and then its name; a name that does not fit is cut and
 %   ends in '~', so that it does not read as another task.  A slot too
 %   short to show at the scale still gets one column.
 
-processor_row(P, Slots, Length, Scale, Width) :-
+processor_row(P, Label, Column, Slots, Length, Scale, Width) :-
     length(Row0, Width),
     maplist(=(0'.), Row0),
     Row1 =.. [row|Row0],
@@ -103,7 +132,7 @@ processor_row(P, Slots, Length, Scale, Width) :-
     Row1 =.. [_|Codes],
     foldl(busy_time, Mine, 0, Busy),
     Idle is Length - Busy,
-    format("P~w~t~5|~s| idle ~w~n", [P, Codes, Idle]).
+    format("~w~t~*|~s| idle ~w~n", [Label, Column, Codes, Idle]).
 
 on_processor(P, slot(_, P, _, _)).
 
@@ -143,7 +172,7 @@ busy_time(slot(_, _, Start, End), B0, B) :-
 %   Ticks at a round step (1, 2 or 5 times a power of ten) leaving room
 %   for the labels.
 
-ruler(Length, Scale, Width) :-
+ruler(Column, Length, Scale, Width) :-
     tick_step(Length, Width, Step),
     findall(T, (between(0, Length, T), T mod Step =:= 0), Ticks0),
     (   last(Ticks0, Length)
@@ -159,8 +188,8 @@ ruler(Length, Scale, Width) :-
     foldl(place_tick(Line, Labels, Scale, Width), Ticks, -1, _),
     Line =.. [_|LineCodes],
     Labels =.. [_|LabelCodes],
-    format("~t~5|~s~n", [LineCodes]),
-    format("~t~5|~s~n", [LabelCodes]).
+    format("~t~*|~s~n", [Column, LineCodes]),
+    format("~t~*|~s~n", [Column, LabelCodes]).
 
 tick_step(Length, Width, Step) :-
     MaxTicks is max(1, Width // 8),
@@ -195,8 +224,8 @@ place_tick(Line, Labels, Scale, Width, T, Free, Next) :-
 %   Writes Schedule as an SVG Gantt chart to File, creating its
 %   directory when needed: one row per processor, a box per task with its
 %   name, hatched idle time, a time axis with round ticks, and a title
-%   with length, lower bound and status.  Option processors(N) as for
-%   gantt/2.
+%   with length, lower bound and status.  Options processors(N) and
+%   row_names(Names) as for gantt/2.
 
 gantt_svg(Schedule, File) :-
     gantt_svg(Schedule, File, []).
@@ -209,11 +238,12 @@ gantt_svg(Schedule, File, Options) :-
     make_directory_path(Dir),
     setup_call_cleanup(
         open(File, write, Out, [encoding(utf8)]),
-        write_svg(Out, Length, Lower, Status, Slots, Processors),
+        write_svg(Out, Length, Lower, Status, Slots, Processors, Options),
         close(Out)).
 
-write_svg(Out, Length, Lower, Status, Slots, Processors) :-
-    Left = 60, Top = 40, RowH = 36, ChartW = 900,
+write_svg(Out, Length, Lower, Status, Slots, Processors, Options) :-
+    row_labels(Options, Processors, Labels, LabelWidth),
+    Left is max(60, 20 + 7 * LabelWidth), Top = 40, RowH = 36, ChartW = 900,
     Width is Left + ChartW + 20,
     Height is Top + Processors * RowH + 50,
     Scale is ChartW / max(1, Length),
@@ -226,18 +256,19 @@ write_svg(Out, Length, Lower, Status, Slots, Processors) :-
                  </pattern></defs>~n', []),
     format(Out, '<text x="~w" y="20" font-size="14">Length ~w (~w, lower bound ~w) \c
                  on ~w processors</text>~n', [Left, Length, Status, Lower, Processors]),
-    forall(between(1, Processors, P),
-           svg_row(Out, P, Slots, Left, Top, RowH, Scale, Length)),
+    forall(nth1(P, Labels, Label),
+           svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length)),
     AxisY is Top + Processors * RowH + 5,
     svg_axis(Out, Length, Left, AxisY, Scale, ChartW),
     format(Out, '</svg>~n', []).
 
-svg_row(Out, P, Slots, Left, Top, RowH, Scale, Length) :-
+svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length) :-
     Y is Top + (P - 1) * RowH,
     BoxH is RowH - 6,
     TextY is Y + RowH / 2 + 4,
     RowW is Length * Scale,
-    format(Out, '<text x="10" y="~w">P~w</text>~n', [TextY, P]),
+    xml_escaped(Label, Escaped),
+    format(Out, '<text x="10" y="~w">~w</text>~n', [TextY, Escaped]),
     format(Out, '<rect x="~w" y="~w" width="~3f" height="~w" fill="url(#idle)" \c
                  stroke="#999"/>~n', [Left, Y, RowW, BoxH]),
     forall(member(slot(Name, P, Start, End), Slots),

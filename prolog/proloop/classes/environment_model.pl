@@ -5,6 +5,7 @@
 :- use_module(library(proloop)).
 :- use_module(library(error)).
 :- use_module(library(lists)).
+:- use_module(library(apply)).
 :- use_module(library(proloop/cell), [cell_description/2]).
 
 /** <module> Environment model classes
@@ -18,7 +19,7 @@ it to decide what to do next.  Positions are points point(X,Y,Z) in cell
 coordinates (mm).
 
     environment_model        device, box, contents
-      workpiece              code, at, holder
+      workpiece              code, at, holder, height
       conveyor               from, to, height, speed
       table                  (drop points on a grid)
       bin                    codes it accepts
@@ -40,6 +41,9 @@ Messages common to all models:
   - put(+Workpiece), take(+Workpiece), contents(-Workpieces): what the
     model holds, in the order it was put there; put/1 makes the model
     the holder of a workpiece model.
+  - reserve(+Workpiece, -Point): the drop point for Workpiece, held for
+    it at once (robots place/1 through it, so that two robots putting
+    workpieces down on one table at the same time get different spots).
   - drop_point(-Point): where a robot puts the next workpiece down; a
     point 16 mm above the middle of the box top, for a 30 mm workpiece.
 */
@@ -68,6 +72,17 @@ method(put(Workpiece)) :-
     ->  Workpiece :: set_val(holder, self)
     ;   true
     ).
+
+%   reserve(+Workpiece, -Point): Point is the drop point for Workpiece,
+%   and the model holds Workpiece there from now on, so that a robot
+%   putting another one down at the same time gets another point.
+method(reserve(Workpiece, Point)) :-
+    exclusive(( self :: drop_point(Point),
+                self :: put(Workpiece),
+                (   instance_of(Workpiece, workpiece)
+                ->  Workpiece :: put_at(self, Point)
+                ;   true
+                ) )).
 
 method(take(Workpiece)) :-
     exclusive(( get_val(contents, Contents0),
@@ -109,13 +124,28 @@ device_item(Cell, Device, Item) :-
 %   the robot carrying it or the model it lies on (`none` if neither is
 %   known).
 
-class(workpiece, environment_model, [code = unknown, at = unknown, holder = none]).
+class(workpiece, environment_model, [code = unknown, at = unknown, holder = none,
+                                     height = 30]).
 
 method(from_cell(Cell, Device)) :-
     super :: from_cell(Cell, Device),
     device_item(Cell, Device, workpiece(_, Options)),
     memberchk(at(X, Y, Z), Options),
-    set_val(at, point(X, Y, Z)).
+    set_val(at, point(X, Y, Z)),
+    (   memberchk(size(_, _, Height), Options)
+    ->  set_val(height, Height)
+    ;   true
+    ).
+
+%   A workpiece of the same height goes on top of this one, released
+%   1 mm above it as on a table.
+method(drop_point(point(X, Y, Above))) :-
+    get_val(at, At),
+    (   At = point(X, Y, Z)
+    ->  get_val(height, Height),
+        Above is Z + Height + 1
+    ;   throw(error(existence_error(workpiece_location, self), drop_point))
+    ).
 
 method(located(Point)) :-
     must_be_point(Point),
@@ -203,8 +233,10 @@ method(drop_point(Point)) :-
 
 %   Class table.
 %
-%   A table holds workpieces side by side: drop_point/1 gives the next
-%   free spot of a grid of 50 mm over its top, row by row.
+%   A table holds workpieces side by side on a grid of 50 mm over its
+%   top.  drop_point/1 gives the first spot, row by row, that is free:
+%   a workpiece the table holds takes the spot it lies on, and one whose
+%   position is not known takes the first spot left.
 
 class(table, environment_model, [spacing = 50]).
 
@@ -212,18 +244,35 @@ method(drop_point(point(X, Y, Z))) :-
     get_val(box, box(X1, Y1, Z1, X2, Y2, Z2)),
     get_val(spacing, Spacing),
     get_val(contents, Contents),
-    length(Contents, Used),
     Columns is max(1, floor((abs(X2-X1) - 10) / Spacing)),
     Rows is max(1, floor((abs(Y2-Y1) - 10) / Spacing)),
-    (   Used < Columns * Rows
-    ->  true
+    Last is Columns * Rows - 1,
+    findall(SX-SY,
+            ( between(0, Last, Spot),
+              SX is min(X1, X2) + (abs(X2-X1) - (Columns-1)*Spacing)/2
+                   + (Spot mod Columns)*Spacing,
+              SY is min(Y1, Y2) + (abs(Y2-Y1) - (Rows-1)*Spacing)/2
+                   + (Spot // Columns)*Spacing ),
+            Spots),
+    partition(located, Contents, Located, Unlocated),
+    exclude(spot_taken(Located, Spacing), Spots, Free),
+    length(Unlocated, Skip),
+    (   length(Before, Skip),
+        append(Before, [X-Y|_], Free)
+    ->  Z is max(Z1, Z2) + 16
     ;   resource_error(table_space)
-    ),
-    Column is Used mod Columns,
-    Row is Used // Columns,
-    X is min(X1, X2) + (abs(X2-X1) - (Columns-1)*Spacing)/2 + Column*Spacing,
-    Y is min(Y1, Y2) + (abs(Y2-Y1) - (Rows-1)*Spacing)/2 + Row*Spacing,
-    Z is max(Z1, Z2) + 16.
+    ).
+
+located(Workpiece) :-
+    instance_of(Workpiece, workpiece),
+    Workpiece :: get_val(at, point(_, _, _)).
+
+spot_taken(Located, Spacing, X-Y) :-
+    member(Workpiece, Located),
+    Workpiece :: get_val(at, point(WX, WY, _)),
+    abs(WX - X) < Spacing / 2,
+    abs(WY - Y) < Spacing / 2,
+    !.
 
 
 %   Class bin.

@@ -7,9 +7,15 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(option)).
+:- use_module(library(pairs)).
 :- use_module(library(proloop/postprocessor)).
+:- use_module(library(proloop/kinematics), [rvm1_backward_all/2]).
+:- use_module(library(proloop/robot_time), [motion_time/4]).
+:- use_module(library(proloop/deadline), [default_timeout/1, deadline/2, remaining/2]).
 :- use_module(library(proloop/cell), [cell_description/2, cell_regions/2,
-                                      cell_places/2, cell_to_arm/4]).
+                                      cell_places/2, cell_to_arm/4,
+                                      cell_attach/1, cell_detach/1,
+                                      cell_time/2, cell_wait/2]).
 
 /** <module> Robot classes
 
@@ -69,7 +75,7 @@ belong to the thread that entered them, so a robot that holds one must
 be moved on by that thread.
 */
 
-class(robot, object, [holding = none, approach = 60]).
+class(robot, object, [holding = none, approach = 60, rest = none]).
 
 method(holding(Workpiece)) :-
     get_val(holding, Workpiece).
@@ -98,16 +104,51 @@ method(place(Target)) :-
     ->  throw(error(existence_error(held_workpiece, self), place(Target)))
     ;   true
     ),
-    self :: target_point(Target, Point),
+    (   model(Target)
+    ->  Target :: reserve(Workpiece, Point)
+    ;   self :: target_point(Target, Point)
+    ),
     get_val(approach, Approach),
     above(Point, Approach, Above),
-    self :: [ move(Above), move_straight(Point), grip(open), move_straight(Above) ],
+    catch(self :: [ move(Above), move_straight(Point), grip(open), move_straight(Above) ],
+          Error,
+          ( unreserve(Target, Workpiece, self),
+            throw(Error) )),
     (   model(Target)
-    ->  Target :: put(Workpiece),
-        Workpiece :: put_at(Target, Point)
+    ->  true
     ;   Workpiece :: put_at(none, Point)
     ),
     set_val(holding, none).
+
+method(transfer(Workpiece, Target)) :-
+    self :: [pick(Workpiece), place(Target)],
+    get_val(rest, Rest),
+    (   Rest == none
+    ->  true
+    ;   self :: move(Rest)
+    ).
+
+method(perform(Jobs, Board)) :-
+    must_be(list, Jobs),
+    setup_call_cleanup(nb_setval('$proloop_board', Board),
+                       forall(member(Job, Jobs),
+                              self :: perform_job(Job, Board)),
+                       nb_setval('$proloop_board', none)).
+
+method(perform_job(job(Task, Action, Predecessors), Board)) :-
+    await_predecessors(self, Predecessors, Board),
+    self :: now(Start),
+    catch(self :: Action, Error,
+          ( Board :: failed(Task, Error),
+            throw(Error) )),
+    self :: now(End),
+    Board :: completed(Task, self, Start, End).
+
+method(now(Seconds)) :-
+    get_time(Seconds).
+
+method(pause(Seconds)) :-
+    sleep(Seconds).
 
 method(target_point(Target, Point)) :-
     (   Target = point(X, Y, Z)
@@ -117,6 +158,27 @@ method(target_point(Target, Point)) :-
     ->  Target :: drop_point(Point)
     ;   must_be(nonvar, Target),
         domain_error(place_target, Target)
+    ).
+
+%   The predecessors of a job may be another robot's: wait for them in
+%   steps of 50 ms of the robot's clock, and give up when any job of the
+%   run has failed, so that an error does not leave the others waiting.
+await_predecessors(Robot, Predecessors, Board) :-
+    (   Board :: finished(Predecessors)
+    ->  true
+    ;   Board :: failure(Task)
+    ->  throw(error(existence_error(completed_task, Task), Robot))
+    ;   Robot :: pause(0.05),
+        await_predecessors(Robot, Predecessors, Board)
+    ).
+
+%   A place that failed gives the reserved spot back: the workpiece is
+%   still in the gripper, as far as the model knows.
+unreserve(Target, Workpiece, Robot) :-
+    (   model(Target)
+    ->  catch(Target :: take(Workpiece), _, true),
+        Workpiece :: held_by(Robot)
+    ;   true
     ).
 
 model(Object) :-
@@ -176,6 +238,99 @@ method(position(Point)) :-
     arm_of(self, Cell, Arm),
     self :: where(pose(X, Y, Z, _, _)),
     arm_to_cell(Cell, Arm, point(X, Y, Z), Point).
+
+%   A transfer first enters the sections of the regions where it picks
+%   and where it puts down, all at once, and holds them to its end: two
+%   robots that would each wait in the region the other wants next (one
+%   carrying from A to B, the other from B to A) cannot both start.  On
+%   the way it enters the regions it only passes, as every motion does.
+method(transfer(Workpiece, Target)) :-
+    get_val(critical_sections, Use),
+    (   Use == off
+    ->  super :: transfer(Workpiece, Target)
+    ;   arm_of(self, Cell, _),
+        cell_sections(Cell, Regions),
+        Workpiece :: get_val(at, From),
+        self :: target_point(Target, To),
+        get_val(approach, Approach),
+        findall(Name,
+                ( member(Point, [From, To]),
+                  (   Near = Point
+                  ;   above(Point, Approach, Near)
+                  ),
+                  member(region(Name, Box), Regions),
+                  inside(Near, Box) ),
+                Names),
+        sort(Names, Zones),
+        self :: enter_sections(Zones),
+        call_cleanup(super :: transfer(Workpiece, Target),
+                     maplist(leave, Zones))
+    ).
+
+%   The simulated arm's clock is its cell's: waiting lets the cell's
+%   time pass, and a robot performing a plan drives the cell's clock
+%   (cell_attach/1), so that the run takes the same simulated time
+%   whatever the load of the machine.
+method(now(Seconds)) :-
+    arm_of(self, Cell, _),
+    cell_time(Cell, Seconds).
+
+method(pause(Seconds)) :-
+    arm_of(self, Cell, _),
+    cell_wait(Cell, Seconds).
+
+method(perform(Jobs, Board)) :-
+    arm_of(self, Cell, _),
+    setup_call_cleanup(( cell_attach(Cell),
+                         nb_setval('$proloop_driven_cell', Cell) ),
+                       super :: perform(Jobs, Board),
+                       ( nb_setval('$proloop_driven_cell', none),
+                         cell_detach(Cell) )).
+
+%   estimate(transfer(+From, +To), -Seconds): the time transfer/2 takes
+%   for a workpiece at cell point From put down at To, at the robot's
+%   speed: from `rest` (or where the tool is now) above From, straight
+%   down and up, above To, down and up, back to `rest`, and three
+%   gripper actions.  Each motion is timed as library(proloop/robot_time)
+%   does, with no acceleration overhead (the simulated controller has
+%   none) and straight lines no faster than the flange's top speed.
+%   Raises domain_error(reachable_point, Point) for a point out of reach.
+method(estimate(transfer(From, To), Seconds)) :-
+    must_be_cell_point(From),
+    must_be_cell_point(To),
+    get_val(rest, Rest0),
+    (   Rest0 == none
+    ->  self :: position(Rest)
+    ;   Rest = Rest0
+    ),
+    get_val(approach, Approach),
+    above(From, Approach, AboveFrom),
+    above(To, Approach, AboveTo),
+    get_val(speed, Speed),
+    self :: point_joints(Rest, none, Joints0),
+    foldl(leg_time(self, Speed),
+          [ joint-AboveFrom, straight-From, straight-AboveFrom,
+            joint-AboveTo, straight-To, straight-AboveTo, joint-Rest ],
+          Rest-Joints0-0.0, _-_-Moving),
+    grip_time(Grip),
+    Seconds is Moving + 3 * Grip.
+
+%   point_joints(+Point, +Previous, -Joints): the joints that put the tool
+%   at cell point Point pointing down, the solution nearest Previous (as
+%   the controller chooses) or the preferred one for Previous = none.
+method(point_joints(Point, Previous, Joints)) :-
+    arm_of(self, Cell, Arm),
+    cell_to_arm(Cell, Arm, Point, point(X, Y, Z)),
+    get_val(pitch, Pitch),
+    get_val(roll, Roll),
+    rvm1_backward_all(pose(X, Y, Z, Pitch, Roll), Solutions),
+    (   Solutions == []
+    ->  domain_error(reachable_point, Point)
+    ;   Previous == none
+    ->  Solutions = [Joints|_]
+    ;   map_list_to_pairs(joint_distance(Previous), Solutions, Keyed),
+        keysort(Keyed, [_-Joints|_])
+    ).
 
 method(define(N, Target)) :-
     self :: target_pose(Target, Pose, CellPoint),
@@ -263,20 +418,37 @@ method(through_regions(Target, Instruction)) :-
                 Needed),
         get_val(sections, Held),
         subtract(Needed, Held, Entering),
-        include(held_by_another, Entering, Busy),
-        length(Busy, Waits),
-        (   Waits > 0
-        ->  exclusive(( get_val(section_waits, Waits0),
-                        Waits1 is Waits0 + Waits,
-                        set_val(section_waits, Waits1) ))
-        ;   true
-        ),
-        maplist(enter, Entering),
+        self :: enter_sections(Entering),
         append(Held, Entering, Holding),
         catch(self :: command(Instruction), Error,
               ( self :: [position(Stopped), keep_sections(Regions, Holding, Stopped)],
                 throw(Error) )),
         self :: keep_sections(Regions, Holding, Target)
+    ).
+
+%   enter_sections(+Sections) enters Sections in the standard order of
+%   their names, first come, first served, and counts in `section_waits`
+%   those it found held by another robot.  A robot that drives its cell's
+%   clock (perform/2) lets go of the clock while it waits, so that the
+%   robot holding the section can move out; a robot performing a plan
+%   gives up when a job of the plan has failed (the robot that failed
+%   keeps the sections of the regions it stopped in).
+method(enter_sections(Sections)) :-
+    sort(Sections, Ordered),
+    (   nb_current('$proloop_driven_cell', Cell0)
+    ->  Cell = Cell0
+    ;   Cell = none
+    ),
+    (   nb_current('$proloop_board', Board0)
+    ->  Board = Board0
+    ;   Board = none
+    ),
+    foldl(enter_waiting(Cell, Board), Ordered, 0, Waits),
+    (   Waits > 0
+    ->  exclusive(( get_val(section_waits, Waits0),
+                    Waits1 is Waits0 + Waits,
+                    set_val(section_waits, Waits1) ))
+    ;   true
     ).
 
 %   keep_sections(+Regions, +Holding, +Point) leaves the sections of
@@ -287,6 +459,73 @@ method(keep_sections(Regions, Holding, Point)) :-
     partition(region_contains(Regions, Point), Holding, Keep, Leaving),
     maplist(leave, Leaving),
     set_val(sections, Keep).
+
+enter_waiting(Cell, Board, Section, Waits0, Waits) :-
+    (   catch(enter(Section, 0), time_limit_exceeded, fail)
+    ->  Waits = Waits0
+    ;   Waits is Waits0 + 1,
+        (   Cell == none
+        ->  enter_watching(Board, Section)
+        ;   setup_call_cleanup(cell_detach(Cell),
+                               enter_watching(Board, Section),
+                               cell_attach(Cell))
+        )
+    ).
+
+%   Waits for Section, looking at the board of the plan every 0.2 s
+%   (wall time) while the flag proloop_timeout allows.
+enter_watching(none, Section) :-
+    !,
+    enter(Section).
+enter_watching(Board, Section) :-
+    default_timeout(Timeout),
+    deadline(Timeout, Deadline),
+    enter_watching(Board, Section, Deadline).
+
+enter_watching(Board, Section, Deadline) :-
+    remaining(Deadline, Left),
+    (   Left == 0
+    ->  throw(time_limit_exceeded)
+    ;   Board :: failure(Task)
+    ->  throw(error(existence_error(completed_task, Task), Section))
+    ;   Slice = 0.2,
+        (   Left == infinite
+        ->  Wait = Slice
+        ;   Wait is min(Slice, Left)
+        ),
+        catch(enter(Section, Wait), time_limit_exceeded, fail)
+    ->  true
+    ;   enter_watching(Board, Section, Deadline)
+    ).
+
+leg_time(Robot, Speed, Kind-Point, From-Joints0-T0, Point-Joints-T) :-
+    Robot :: point_joints(Point, Joints0, Joints),
+    motion_time(Joints0, Joints, Turn, [speed(Speed), overhead(0)]),
+    (   Kind == straight
+    ->  distance(From, Point, Length),
+        top_linear_speed(Top),
+        Leg is max(Turn, Length / (Top * (Speed + 1) / 10))
+    ;   Leg = Turn
+    ),
+    T is T0 + Leg.
+
+%   The controller's top straight-line speed (mm/s, speed level 9) and
+%   the time of opening or closing the gripper (s).
+top_linear_speed(1000).
+grip_time(0.3).
+
+distance(point(X1, Y1, Z1), point(X2, Y2, Z2), D) :-
+    D is sqrt((X2-X1)**2 + (Y2-Y1)**2 + (Z2-Z1)**2).
+
+joint_distance(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), D) :-
+    D is max(max(max(abs(A1-B1), abs(A2-B2)), max(abs(A3-B3), abs(A4-B4))), abs(A5-B5)).
+
+must_be_cell_point(Point) :-
+    (   Point = point(X, Y, Z)
+    ->  maplist(must_be(number), [X, Y, Z])
+    ;   must_be(nonvar, Point),
+        domain_error(cell_point, Point)
+    ).
 
 arm_of(Self, Cell, Arm) :-
     instance_device(Self, Device),
@@ -314,12 +553,6 @@ cell_sections(Cell, Regions) :-
     cell_regions(Cell, Regions),
     forall(member(region(Name, Box), Regions),
            critical_section(Name, [region(Box)])).
-
-held_by_another(Section) :-
-    critical_queue(Section, Holder, _),
-    Holder \== none,
-    thread_self(Me),
-    Holder \== Me.
 
 region_contains(Regions, Point, Name) :-
     memberchk(region(Name, Box), Regions),
@@ -366,6 +599,8 @@ prolog:message(error(existence_error(workpiece_location, Workpiece), _)) -->
 prolog:message(error(existence_error(held_workpiece, Robot), Context)) -->
     { nonvar(Context), Context = place(Target) },
     [ '~q cannot place anything at ~q: it holds no workpiece'-[Robot, Target] ].
+prolog:message(error(existence_error(completed_task, Task), _)) -->
+    [ 'the plan stopped: its task ~q failed'-[Task] ].
 prolog:message(error(domain_error(rvm1_device, Device), Robot)) -->
     { atom(Robot) },
     [ '~q drives an RV-M1, but its port is connected to ~q, not an arm(Cell, Arm)'-
