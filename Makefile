@@ -42,6 +42,8 @@ deps:
 
 demo: deps all
 	$(PLRUN) examples/sorting_cell.pl
+	@echo
+	$(PLRUN) examples/plan_and_schedule.pl
 
 # Each stage appends "N passed, N failed" to out/test/summary; the last
 # line sums them.

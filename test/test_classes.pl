@@ -93,6 +93,34 @@ test(table_grid, [Points == [point(150, 250, 116), point(200, 250, 116),
                       Full = true),
                 assertion(Full == true) )).
 
+test(table_reuses_a_freed_spot, [Again == First]) :-
+    with_cell(Cell, [(table)-tc_table-none, workpiece-tc_w1-none, workpiece-tc_w2-none,
+                     workpiece-tc_w3-none],
+              ( tc_table :: from_cell(Cell, table),
+                forall(member(W, [tc_w1, tc_w2]),
+                       ( tc_table :: drop_point(P), tc_table :: put(W), W :: located(P) )),
+                tc_w1 :: get_val(at, First),
+                tc_table :: take(tc_w1),
+                tc_w1 :: located(point(0, 0, 0)),
+                tc_table :: drop_point(Again),
+                tc_table :: drop_point(Again2),
+                assertion(Again2 == Again),
+                tc_table :: reserve(tc_w3, Reserved),
+                assertion(Reserved == First),
+                tc_table :: [drop_point(Next), contents(Contents)],
+                assertion(Next \== First),
+                assertion(Contents == [tc_w2, tc_w3]),
+                tc_w3 :: get_val(holder, Holder),
+                assertion(Holder == tc_table) )).
+
+test(workpiece_drop_point_on_top, [Point == point(10, 20, 146)]) :-
+    with_objects([workpiece-tc_w1-none],
+                 tc_w1 :: [located(point(10, 20, 115)), drop_point(Point)]).
+
+test(workpiece_drop_point_unknown,
+     [throws(error(existence_error(workpiece_location, tc_w1), _))]) :-
+    with_objects([workpiece-tc_w1-none], tc_w1 :: drop_point(_)).
+
 test(bin_accepts) :-
     with_objects([bin-tc_bin-none],
                  ( tc_bin :: set_val(codes, ['A', 'C']),

@@ -45,6 +45,19 @@ test(terminal) :-
     sub_string(Labels, _, _, 0, "8"),
     forall(member(L, Lines), ( string_length(L, Len), Len =< 60 + 8 )).
 
+test(row_names) :-
+    S = schedule(4, 4, optimal, [slot(x, 1, 0, 4), slot(y, 2, 0, 2)]),
+    with_output_to(string(Text), gantt(S, [width(40), row_names([left_arm, right_arm])])),
+    split_string(Text, "\n", "", [_, Row1, Row2|_]),
+    sub_string(Row1, 0, _, _, "left_arm  |x"),
+    sub_string(Row2, 0, _, _, "right_arm |y"),
+    string_length(Row1, Length),
+    assertion(Length =< 40).
+
+test(row_names_too_few, [throws(error(domain_error(row_names_for(2), [one]), _))]) :-
+    S = schedule(4, 4, optimal, [slot(x, 1, 0, 4), slot(y, 2, 0, 2)]),
+    with_output_to(string(_), gantt(S, [row_names([one])])).
+
 test(idle_shown) :-
     S = schedule(10, 8, feasible, [slot(x, 1, 0, 4), slot(y, 1, 6, 10), slot(z, 2, 0, 2)]),
     with_output_to(string(Text), gantt(S, [width(40)])),
@@ -77,6 +90,13 @@ test(svg) :-
     contains(Svg, "</svg>"),
     forall(member(N, ["a", "b", "c", "d"]),
            ( format(string(Title), "<title>~w: ", [N]), contains(Svg, Title) )).
+
+test(svg_row_names) :-
+    S = schedule(4, 4, optimal, [slot(x, 1, 0, 4), slot(y, 2, 0, 2)]),
+    with_tmp_file(svg, File, ( gantt_svg(S, File, [row_names([left_arm, 'r<2>'])]),
+                               read_file_to_string(File, Svg, []) )),
+    contains(Svg, ">left_arm</text>"),
+    contains(Svg, ">r&lt;2&gt;</text>").
 
 :- end_tests(gantt).
 

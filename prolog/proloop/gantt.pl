@@ -99,9 +99,8 @@ row_labels(Options, Processors, Labels, Width) :-
     ->  must_be(list, Names),
         length(Names, Count),
         (   Count >= Processors
-        ->  length(Labels, Processors),
+        ->  length(Labels0, Processors),
             append(Labels0, _, Names),
-            length(Labels0, Processors),
             maplist(format_atom('~w'), Labels0, Labels)
         ;   domain_error(row_names_for(Processors), Names)
         )
