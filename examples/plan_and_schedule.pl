@@ -40,21 +40,15 @@
 
 :- initialization(main, main).
 
-cell([ arm(arm1, [base(0, 0, 0), yaw(0)]),
-       arm(arm2, [base(500, 0, 0), yaw(180)]),
-       table(north_table, box(195, 130, 0, 305, 240, 80)),
-       table(south_table, box(195, -240, 0, 305, -130, 80)),
-       region(north_zone, box(150, 100, 0, 350, 400, 600)),
-       region(south_zone, box(150, -400, 0, 350, -100, 600)),
-       region(between, box(150, -100, 0, 350, 100, 600)),
-       workpiece(a, [at(225, 160, 95)]),
-       workpiece(b, [at(225, 160, 125)]),
-       workpiece(c, [at(225, 160, 155)]),
-       workpiece(d, [at(225, -210, 95)]),
-       workpiece(e, [at(275, -210, 95)]),
-       workpiece(f, [at(225, -160, 95)]),
-       workpiece(h, [at(275, -160, 95)])
-     ]).
+%   The workpieces, added to the shipped two-table cell
+%   (cell_two_tables_description/1).
+workpieces([ workpiece(a, [at(225, 160, 95)]),
+             workpiece(b, [at(225, 160, 125)]),
+             workpiece(c, [at(225, 160, 155)]),
+             workpiece(d, [at(225, -210, 95)]),
+             workpiece(e, [at(275, -210, 95)]),
+             workpiece(f, [at(225, -160, 95)]),
+             workpiece(h, [at(275, -160, 95)]) ]).
 
 %   What lies on what at the start, for the world model.
 lies_on(a, north_table).
@@ -76,7 +70,9 @@ rest(robot2, point(370, 0, 340)).
 
 main :-
     set_prolog_flag(proloop_timeout, 60),   % a stuck arm is an error, not a hang
-    cell(Description),
+    cell_two_tables_description(Tables),
+    workpieces(Workpieces),
+    append(Tables, Workpieces, Description),
     cell_open(Description, Cell, [mode(fast)]),
     connect_cell_ports(Cell, _),
     set_up_robots,

@@ -4,6 +4,7 @@
 :- use_module(library(apply)).
 :- use_module(library(readutil)).
 :- use_module(library(proloop/cell)).
+:- use_module(library(proloop/kinematics), [rvm1_backward/2]).
 
 two_arms([ arm(a1, [base(0, 0, 0)]),
            arm(a2, [base(700, 0, 0), yaw(180)]),
@@ -179,6 +180,22 @@ test(default_cell_has_a_region_and_places) :-
               C, ( cell_regions(C, Regions), cell_places(C, Places) )),
     assertion(memberchk(region(buffer_zone, box(_,_,_,_,_,_)), Regions)),
     assertion(memberchk(place(buffer, point(350, 0, 115)), Places)).
+
+%   Both arms reach every spot of both tables of the two-table cell,
+%   with the tool pointing down at a workpiece's centre and 90 mm above
+%   it, and the waiting points lie outside every region.
+test(two_tables_cell_is_shared) :-
+    with_cell(two_tables, [], C,
+              ( cell_arms(C, Arms),
+                cell_regions(C, Regions),
+                forall(( member(Arm, Arms), member(X, [225, 275]),
+                         member(Y, [160, 210, -160, -210]), member(Z, [95, 185]) ),
+                       ( cell_to_arm(C, Arm, point(X, Y, Z), point(AX, AY, AZ)),
+                         assertion(rvm1_backward(pose(AX, AY, AZ, -90, 0), _)) )),
+                forall(( member(point(X, Y, Z), [point(130, 0, 340), point(370, 0, 340)]),
+                         member(region(_, box(X1, Y1, Z1, X2, Y2, Z2)), Regions) ),
+                       assertion(\+ ( X >= X1, X =< X2, Y >= Y1, Y =< Y2, Z >= Z1, Z =< Z2 ))) )),
+    assertion(Arms == [arm1, arm2]).
 
 test(shipped_urdf_loads_from_a_file) :-
     module_property(test_cell, file(Here)),

@@ -123,37 +123,31 @@ test(robot_not_a_robot, [throws(error(type_error(robot_instance, tp_left), _))])
 :- end_tests(planning_tasks).
 
 
-%   A cell where both arms reach both tables: the layout of
-%   examples/plan_and_schedule.pl with one table stack.
+%   The shipped two-table cell with a stack of two on the north table,
+%   two workpieces on the south table and one out of reach.
 
-planning_cell([ arm(arm1, [base(0, 0, 0), yaw(0)]),
-                arm(arm2, [base(500, 0, 0), yaw(180)]),
-                table(tp_north, box(195, 130, 0, 305, 240, 80)),
-                table(tp_south, box(195, -240, 0, 305, -130, 80)),
-                region(tp_north_zone, box(150, 100, 0, 350, 400, 600)),
-                region(tp_south_zone, box(150, -400, 0, 350, -100, 600)),
-                region(tp_between, box(150, -100, 0, 350, 100, 600)),
-                workpiece(tp_a, [at(225, 160, 95)]),
-                workpiece(tp_b, [at(225, 160, 125)]),
-                workpiece(tp_c, [at(225, -210, 95)]),
-                workpiece(tp_d, [at(275, -210, 95)]),
-                workpiece(tp_far, [at(-300, 0, 95)])
-              ]).
+planning_workpieces([ workpiece(tp_a, [at(225, 160, 95)]),
+                      workpiece(tp_b, [at(225, 160, 125)]),
+                      workpiece(tp_c, [at(225, -210, 95)]),
+                      workpiece(tp_d, [at(275, -210, 95)]),
+                      workpiece(tp_far, [at(-300, 0, 95)]) ]).
 
 with_planning_cell(Cell, Goal) :-
     setup_call_cleanup(open_planning_cell(Cell), Goal, close_planning_cell(Cell)).
 
 open_planning_cell(Cell) :-
     forall(between(1, 4, Port), disconnect_port(Port)),
-    planning_cell(Description),
+    cell_two_tables_description(Tables),
+    planning_workpieces(Workpieces),
+    append(Tables, Workpieces, Description),
     cell_open(Description, Cell, [mode(fast)]),
     connect_cell_ports(Cell, _),
     rv_m1 :: create(tp_robot1, 1),
     rv_m1 :: create(tp_robot2, 2),
     tp_robot1 :: [speed(9), set_val(rest, point(130, 0, 340)), move(point(130, 0, 340))],
     tp_robot2 :: [speed(9), set_val(rest, point(370, 0, 340)), move(point(370, 0, 340))],
-    forall(member(T, [tp_north, tp_south]),
-           ( (table) :: create(T, none), T :: from_cell(Cell, T) )),
+    forall(member(T-Device, [tp_north-north_table, tp_south-south_table]),
+           ( (table) :: create(T, none), T :: from_cell(Cell, Device) )),
     forall(member(W-On, [tp_a-tp_north, tp_b-tp_a, tp_c-tp_south, tp_d-tp_south]),
            ( workpiece :: create(W, none), W :: from_cell(Cell, W), On :: put(W) )),
     planning :: create(tp_planner, none),
@@ -255,6 +249,16 @@ test(execute_reaches_the_goal) :-
           RunSchedule = schedule(_, _, feasible, Slots),
           length(Slots, N),
           length(Tasks, N) )).
+
+test(jobs_waiting_for_each_other, [throws(time_limit_exceeded)]) :-
+    Plan = plan(problem([task(x, 1), task(y, 1)], []), schedule(1, 1, feasible, []),
+                [ tp_robot1-[job(x, transfer(tp_a, tp_south), [y])],
+                  tp_robot2-[job(y, transfer(tp_c, tp_north), [x])] ]),
+    current_prolog_flag(proloop_timeout, Timeout),
+    with_planning_cell(_,
+        setup_call_cleanup(set_prolog_flag(proloop_timeout, 0.5),
+                           tp_planner :: execute(Plan, _),
+                           set_prolog_flag(proloop_timeout, Timeout))).
 
 test(bad_plan, [throws(error(type_error(plan, nothing), _))]) :-
     with_planning_cell(_, tp_planner :: execute(nothing, _)).

@@ -219,3 +219,58 @@ test(stg_exact, forall(member(Graph-P, ['50/rand0000.stg'-2, '50/rand0002.stg'-2
 
 :- end_tests(optimality).
 
+
+:- begin_tests(resources).
+
+%   Two tasks that share a resource never overlap, whatever the algorithm.
+resources_respected(Uses, schedule(_, _, _, Slots)) :-
+    forall(( member(A-RAs, Uses), member(B-RBs, Uses), A @< B,
+             member(R, RAs), memberchk(R, RBs) ),
+           ( memberchk(slot(A, _, SA, EA), Slots),
+             memberchk(slot(B, _, SB, EB), Slots),
+             ( EA =< SB ; EB =< SA ) )).
+
+test(shared_resource_serialises, [Length-Status == 6-optimal]) :-
+    Problem = problem([task(a, 3), task(b, 3), task(c, 2), task(d, 2)], [prec(a, c)]),
+    Uses = [a-[r], b-[r], c-[q], d-[q]],
+    schedule(Problem, 2, S, [resources(Uses)]),
+    valid_schedule(Problem, 2, S),
+    resources_respected(Uses, S),
+    S = schedule(Length, _, Status, _).
+
+test(every_algorithm_respects_resources) :-
+    stg('50/rand0000.stg', Problem),
+    Problem = problem(Tasks, _),
+    findall(T-[Resource],
+            ( member(task(T, _), Tasks), T mod 3 =:= 0,
+              R is T mod 2, atom_concat(r, R, Resource) ),
+            Uses),
+    algorithms(Algorithms),
+    forall(member(A, Algorithms),
+           ( schedule(Problem, 4, S, [algorithm(A), resources(Uses), time_limit(1)]),
+             valid_schedule(Problem, 4, S),
+             resources_respected(Uses, S),
+             S = schedule(Length, Lower, _, _),
+             schedule_lower_bound(Problem, 4, Free),
+             assertion(Lower >= Free),
+             assertion(Lower =< Length) )).
+
+test(resource_bound, [Lower == 9]) :-
+    Problem = problem([task(a, 3), task(b, 3), task(c, 3)], []),
+    schedule(Problem, 3, schedule(_, Lower, optimal, _), [resources([a-[r], b-[r], c-[r]])]).
+
+test(no_resources_used, [S1 == S2]) :-
+    Problem = problem([task(a, 3), task(b, 2)], [prec(a, b)]),
+    schedule(Problem, 2, S1, [resources([a-[], b-[]])]),
+    schedule(Problem, 2, S2, []).
+
+test(unknown_task, [throws(error(existence_error(task, zz), _))]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [resources([zz-[r]])]).
+
+test(bad_use, [throws(error(type_error(resource_use, a), _))]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [resources([a])]).
+
+test(bad_resources, [throws(error(type_error(list(atom), r), _))]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [resources([a-r])]).
+
+:- end_tests(resources).

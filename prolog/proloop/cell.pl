@@ -22,7 +22,8 @@
             cell_to_arm/4,              % +Cell, +Arm, +CellPoint, -ArmPoint
             cell_svg/2,                 % +Cell, +File
             cell_timeline_svg/2,        % +Cell, +File
-            cell_default_description/1  % -Description
+            cell_default_description/1, % -Description
+            cell_two_tables_description/1 % -Description
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -108,8 +109,8 @@ have name spaces of their own.
 %
 %   Opens a cell and unifies Cell with its handle, a term cell(N).
 %   Description is `default` (the cell of cell_default_description/1),
-%   a list of description terms, or file(File) with one description term
-%   per clause.  Options are mode(fast) (default) or mode(realtime(F))
+%   `two_tables` (cell_two_tables_description/1), a list of description
+%   terms, or file(File) with one description term per clause.  Options are mode(fast) (default) or mode(realtime(F))
 %   (F simulated seconds per wall second), seed(N) for the readers' fault
 %   injection, and trace(File) to write every event as a JSON line.  The
 %   handle can be used from any thread until cell_close/1; a cell is not
@@ -145,6 +146,9 @@ description_items(Description, _) :-
 description_items(default, Items) :-
     !,
     cell_default_description(Items).
+description_items(two_tables, Items) :-
+    !,
+    cell_two_tables_description(Items).
 description_items(file(File), Items) :-
     !,
     read_file_to_terms(File, Items, []).
@@ -532,6 +536,28 @@ cell_default_description(
       place(bin_a, point(700, -330, 110)),
       place(bin_b, point(700, 330, 110)),
       place(bin_c, point(930, -230, 110))
+    ]).
+
+%!  cell_two_tables_description(-Description) is det.
+%
+%   A cell for planning: arm1 at the origin and arm2 500 mm away facing
+%   it, with two tables between them, north_table and south_table, that
+%   both arms reach (a grid of 2 x 2 spots each, at x 225 and 275 and
+%   y ±160 and ±210; a 30 mm workpiece on a table has its centre at
+%   z 95).  Each table is a critical region (north_zone, south_zone), and
+%   so is the space between them (between), which an arm crosses on its
+%   way from one table to the other.  The arms can wait out of every
+%   region tucked in, facing each other, at points (130, 0, 340) and
+%   (370, 0, 340).  It has no workpieces: append workpiece/2 terms.
+
+cell_two_tables_description(
+    [ arm(arm1, [base(0, 0, 0), yaw(0)]),
+      arm(arm2, [base(500, 0, 0), yaw(180)]),
+      table(north_table, box(195, 130, 0, 305, 240, 80)),
+      table(south_table, box(195, -240, 0, 305, -130, 80)),
+      region(north_zone, box(150, 100, 0, 350, 400, 600)),
+      region(south_zone, box(150, -400, 0, 350, -100, 600)),
+      region(between, box(150, -100, 0, 350, 100, 600))
     ]).
 
 check_items(Items) :-

@@ -7,6 +7,7 @@
             path_time/3,                % +Joints, -Seconds, +Options
             robot_task/4                % +Name, +Joints, -Task, +Options
           ]).
+:- use_module(library(aggregate)).
 :- use_module(library(apply)).
 :- use_module(library(error)).
 :- use_module(library(heaps)).
@@ -78,7 +79,15 @@ Fernandez–Bussell bound, iterated to a fixpoint.
 %     - algorithm(+Algorithm): `best_first` (default), `exact` or
 %       list(Priority) with Priority `cp_misf` or `hlfet`;
 %     - time_limit(+Seconds): bound on the search (default 10);
-%       `infinite` lets the search run until it has proven optimality.
+%       `infinite` lets the search run until it has proven optimality;
+%     - resources(+Uses): Uses is a list of Task-Resources, Resources a
+%       list of atoms (critical sections, say); two tasks that use a
+%       common resource never run at the same time.  With resources every
+%       algorithm schedules by lists (the given priority for list/1,
+%       else the best of the CP/MISF, HLFET and disturbed priorities
+%       within the time limit); the lower bound adds the work each
+%       resource must do one task after another, and the schedule is
+%       `optimal` only when it meets that bound.
 
 schedule(Problem, Processors, Schedule, Options) :-
     must_be(positive_integer, Processors),
@@ -91,10 +100,18 @@ schedule(Problem, Processors, Schedule, Options) :-
     ),
     option(time_limit(Limit), Options, 10),
     time_limit_deadline(Limit, Deadline),
+    option(resources(Uses), Options, []),
     problem_graph(Problem, Graph),
+    resource_masks(Graph, Uses, Masks),
     search_context(Graph, Processors, cp_misf, Context),
     root_bound(Context, Bound),
-    run_algorithm(Algorithm, Context, Bound, Deadline, Length, Lower, Starts),
+    (   Masks == none
+    ->  run_algorithm(Algorithm, Context, Bound, Deadline, Length, Lower, Starts)
+    ;   resource_bound(Context, Masks, Bound, ResourceBound),
+        run_with_resources(Algorithm, Context, Masks, ResourceBound, Deadline,
+                           Length, Starts),
+        Lower = ResourceBound
+    ),
     (   Lower >= Length
     ->  Status = optimal
     ;   Status = feasible
@@ -125,7 +142,12 @@ run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     ->  Incumbent = incumbent(L2, S2)
     ;   Incumbent = incumbent(L1, S1)
     ),
-    perturbed_list_schedules(Context, Bound, Deadline, Incumbent),
+    get_time(Now),
+    (   Deadline == inf
+    ->  Stop = inf
+    ;   Stop is Now + (Deadline - Now) / 5
+    ),
+    perturbed_list_schedules(list_schedule, Context, Bound, Stop, Incumbent),
     Incumbent = incumbent(Length0, _),
     (   Length0 =< Bound
     ->  Lower = Bound
@@ -133,28 +155,24 @@ run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     ),
     Incumbent = incumbent(Length, Starts).
 
-%   perturbed_list_schedules(+Context, +Bound, +Deadline, !Incumbent)
-%   runs list scheduling with the tails disturbed by noise of up to a
-%   few mean task times, keeping the best schedule in Incumbent.  Which
-%   near-critical task goes first is what a list schedule most often
-%   gets wrong, and a few hundred tries cost less than a small search.
-%   The noise comes from a fixed linear congruential sequence, so results
-%   do not depend on the global random state.  It takes at most a fifth
-%   of the time left and stops at the bound.
+%   perturbed_list_schedules(:Scheduler, +Context, +Bound, +Stop,
+%   !Incumbent) runs call(Scheduler, Context, Length, Starts) with the
+%   tails disturbed by noise of up to a few mean task times, keeping the
+%   best schedule in Incumbent.  Which near-critical task goes first is
+%   what a list schedule most often gets wrong, and a few hundred tries
+%   cost less than a small search.  The noise comes from a fixed linear
+%   congruential sequence, so results do not depend on the global random
+%   state.  It stops at the time Stop (`inf` for none), after 500 runs
+%   or at the bound.
 
-perturbed_list_schedules(Context, Bound, Deadline, Incumbent) :-
-    get_time(Now),
-    (   Deadline == inf
-    ->  Stop = inf
-    ;   Stop is Now + (Deadline - Now) / 5
-    ),
+perturbed_list_schedules(Scheduler, Context, Bound, Stop, Incumbent) :-
     Context = ctx(_, N, Times, _, _, _, _, _, _, _),
     Times =.. [_|Ts],
     sum_list(Ts, Work),
     Mean is max(1, Work / max(1, N)),
-    perturbed_runs(0, Context, Mean, Bound, Stop, 12345, Incumbent).
+    perturbed_runs(0, Scheduler, Context, Mean, Bound, Stop, 12345, Incumbent).
 
-perturbed_runs(Run, Context, Mean, Bound, Stop, Seed0, Incumbent) :-
+perturbed_runs(Run, Scheduler, Context, Mean, Bound, Stop, Seed0, Incumbent) :-
     Incumbent = incumbent(Best, _),
     (   Best =< Bound
     ->  true
@@ -164,14 +182,14 @@ perturbed_runs(Run, Context, Mean, Bound, Stop, Seed0, Incumbent) :-
     ->  true
     ;   Noise is Mean * (1 + Run mod 4),
         perturbed_context(Context, Noise, Seed0, Seed, Perturbed),
-        list_schedule(Perturbed, Length, Starts),
+        call(Scheduler, Perturbed, Length, Starts),
         (   Length < Best
         ->  nb_setarg(1, Incumbent, Length),
             nb_setarg(2, Incumbent, Starts)
         ;   true
         ),
         Run1 is Run + 1,
-        perturbed_runs(Run1, Context, Mean, Bound, Stop, Seed, Incumbent)
+        perturbed_runs(Run1, Scheduler, Context, Mean, Bound, Stop, Seed, Incumbent)
     ).
 
 perturbed_context(Context0, Noise, Seed0, Seed, Context) :-
@@ -190,6 +208,156 @@ noisy_key(Tails, Noise, I, Key-I, Seed0, Seed) :-
     Seed is (Seed0 * 1103515245 + 12345) mod 2147483648,
     arg(I, Tails, Tail),
     Key is -(Tail + Noise * Seed / 2147483648).
+
+                 /*******************************
+                 *           RESOURCES          *
+                 *******************************/
+
+%   resource_masks(+Graph, +Uses, -Masks): Masks is a term with, for
+%   every task, the bit set of the resources it uses, or `none` when no
+%   task uses one.
+
+resource_masks(Graph, Uses, Masks) :-
+    must_be(list, Uses),
+    maplist(must_be_use(Graph), Uses),
+    findall(R, ( member(_-Rs, Uses), member(R, Rs) ), Resources0),
+    sort(Resources0, Resources),
+    (   Resources == []
+    ->  Masks = none
+    ;   Graph = graph(N, _, _, _, _, _, _, _),
+        functor(Masks, masks, N),
+        forall(between(1, N, I), nb_setarg(I, Masks, 0)),
+        forall(( member(Task-Rs, Uses), graph_task(Graph, I, Task, _) ),
+               ( foldl(resource_bit(Resources), Rs, 0, Mask0),
+                 arg(I, Masks, Mask1),
+                 Mask is Mask0 \/ Mask1,
+                 nb_setarg(I, Masks, Mask) ))
+    ).
+
+must_be_use(Graph, Use) :-
+    (   Use = Task-Resources
+    ->  must_be(list(atom), Resources),
+        (   graph_task(Graph, _, Task, _)
+        ->  true
+        ;   existence_error(task, Task)
+        )
+    ;   type_error(resource_use, Use)
+    ).
+
+resource_bit(Resources, R, M0, M) :-
+    nth0(B, Resources, R),
+    !,
+    M is M0 \/ (1 << B).
+
+%   Every resource serves its tasks one after another, after the
+%   earliest start of any of them and before the shortest chain after
+%   any of them.
+
+resource_bound(Context, Masks, Bound0, Bound) :-
+    Context = ctx(_, N, Times, _, _, After, _, _, _, Graph),
+    Graph = graph(_, _, _, _, _, Heads, _, _),
+    findall(M, ( between(1, N, I), arg(I, Masks, M), M =\= 0 ), Ms),
+    foldl(bit_union, Ms, 0, All),
+    Top is msb(All),
+    findall(B,
+            ( between(0, Top, Bit),
+              All /\ (1 << Bit) =\= 0,
+              findall(t(H, D, Q),
+                      ( between(1, N, I), arg(I, Masks, M), M /\ (1 << Bit) =\= 0,
+                        arg(I, Heads, H), arg(I, Times, D), arg(I, After, Q) ),
+                      Users),
+              aggregate_all(min(H), member(t(H, _, _), Users), Head),
+              aggregate_all(sum(D), member(t(_, D, _), Users), Work),
+              aggregate_all(min(Q), member(t(_, _, Q), Users), Tail),
+              B is Head + Work + Tail ),
+            Bs),
+    max_list([Bound0|Bs], Bound).
+
+bit_union(M, U0, U) :-
+    U is U0 \/ M.
+
+run_with_resources(list(Priority), Context0, Masks, _, _, Length, Starts) :-
+    !,
+    with_priority(Context0, Priority, Context),
+    resource_list_schedule(Masks, Context, Length, Starts).
+run_with_resources(_, Context, Masks, Bound, Deadline, Length, Starts) :-
+    with_priority(Context, hlfet, HlfetContext),
+    resource_list_schedule(Masks, Context, L1, S1),
+    resource_list_schedule(Masks, HlfetContext, L2, S2),
+    (   L2 < L1
+    ->  Incumbent = incumbent(L2, S2)
+    ;   Incumbent = incumbent(L1, S1)
+    ),
+    perturbed_list_schedules(resource_list_schedule(Masks), Context, Bound, Deadline,
+                             Incumbent),
+    Incumbent = incumbent(Length, Starts).
+
+%   resource_list_schedule(+Masks, +Context, -Length, -Starts): list
+%   scheduling in time order.  At each completion time the ready tasks
+%   are taken in rank order, and each starts if a processor is idle and
+%   none of its resources is busy.
+
+resource_list_schedule(Masks, Context, Length, Starts) :-
+    Context = ctx(P, N, _, _, PredMasks, _, Ranks, _, _, _),
+    findall(R-I, ( between(1, N, I), arg(I, PredMasks, 0), arg(I, Ranks, R) ), Ready0),
+    sort(Ready0, Ready),
+    resource_steps(r(0, Ready, [], 0, 0, P, []), Masks, Context, Length, Starts).
+
+%   r(T, Ready, Running, Finished, Busy, Idle, Starts)
+resource_steps(r(T, Ready0, Running0, Finished, Busy0, Idle0, Starts0),
+               Masks, Context, Length, Starts) :-
+    start_ready(Ready0, Masks, Context, T, Busy0-Idle0-Running0-Starts0,
+                Ready1, Busy1-Idle1-Running1-Starts1),
+    (   Running1 == []
+    ->  Length = T,
+        Starts = Starts1
+    ;   Running1 = [F-_|_],
+        complete_at(F, Running1, Running2, Done),
+        foldl(finish_task(Masks), Done, Finished-Busy1-Idle1, Finished2-Busy2-Idle2),
+        newly_ready(Done, Context, Finished2, Ready1, Ready2),
+        resource_steps(r(F, Ready2, Running2, Finished2, Busy2, Idle2, Starts1),
+                       Masks, Context, Length, Starts)
+    ).
+
+start_ready([], _, _, _, State, [], State).
+start_ready([R-I|Ready0], Masks, Context, T, Busy0-Idle0-Running0-Starts0, Ready, State) :-
+    arg(I, Masks, M),
+    (   Idle0 > 0,
+        M /\ Busy0 =:= 0
+    ->  Context = ctx(_, _, Times, _, _, _, _, _, _, _),
+        arg(I, Times, D),
+        F is T + D,
+        Busy1 is Busy0 \/ M,
+        Idle1 is Idle0 - 1,
+        ord_add_element(Running0, F-I, Running1),
+        start_ready(Ready0, Masks, Context, T,
+                    Busy1-Idle1-Running1-[I-T|Starts0], Ready, State)
+    ;   Ready = [R-I|Ready1],
+        start_ready(Ready0, Masks, Context, T, Busy0-Idle0-Running0-Starts0, Ready1, State)
+    ).
+
+complete_at(F, [F1-I|Running0], Running, [I|Done]) :-
+    F1 =:= F,
+    !,
+    complete_at(F, Running0, Running, Done).
+complete_at(_, Running, Running, []).
+
+finish_task(Masks, I, Finished0-Busy0-Idle0, Finished-Busy-Idle) :-
+    arg(I, Masks, M),
+    Finished is Finished0 \/ (1 << I),
+    Busy is Busy0 /\ \ M,
+    Idle is Idle0 + 1.
+
+newly_ready(Done, Context, Finished, Ready0, Ready) :-
+    Context = ctx(_, _, _, Succs, PredMasks, _, Ranks, _, _, _),
+    findall(R-J,
+            ( member(I, Done), arg(I, Succs, Js), member(J, Js),
+              arg(J, PredMasks, PM), PM /\ \ Finished =:= 0,
+              arg(J, Ranks, R) ),
+            New0),
+    sort(New0, New),
+    ord_union(Ready0, New, Ready).
+
 
 %!  schedule_lower_bound(+Problem, +Processors, -Bound) is det.
 %

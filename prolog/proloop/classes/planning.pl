@@ -74,7 +74,10 @@ Messages:
 The task time is the largest of the robots' estimates (`estimate/2`),
 rounded up to time units: the scheduler treats the robots as identical,
 so every robot must be able to do every task.  A robot that cannot
-raises an error naming the robot and the task.
+raises an error naming the robot and the task.  The critical regions a
+task holds (`transfer_regions/3`) are resources of the schedule: two
+tasks that need a common region are not planned at the same time, as
+they could not run at the same time.
 */
 
 class(planning, object, [ robots = [], aside = none, algorithm = best_first,
@@ -101,11 +104,13 @@ method(plan(Goal, Plan)) :-
     ),
     predicted_points(Jobs, Precedences, Points),
     maplist(task_time(Robots, Unit, Points), Jobs, Tasks),
+    foldl(task_regions(Robots, Points), Jobs, Uses, []),
     Problem = problem(Tasks, Precedences),
     length(Robots, Count),
     get_val(algorithm, Algorithm),
     get_val(time_limit, Limit),
-    schedule(Problem, Count, Schedule, [algorithm(Algorithm), time_limit(Limit)]),
+    schedule(Problem, Count, Schedule,
+             [algorithm(Algorithm), time_limit(Limit), resources(Uses)]),
     assignment(Schedule, Robots, Jobs, Precedences, Assignment),
     Plan = plan(Problem, Schedule, Assignment).
 
@@ -433,6 +438,22 @@ robot_estimate(Name, Action, From, To, Robot, S0, S) :-
     ->  S is max(S0, Seconds)
     ;   throw(error(permission_error(perform, task(Name, Action), Robot),
                     context(_, 'the robot cannot reach the task\'s points')))
+    ).
+
+
+%   The regions a task holds are those any of the robots would hold for
+%   it: two tasks that need one region cannot run at the same time.
+task_regions(Robots, Points, job(Name, _), Uses, Rest) :-
+    memberchk(Name-from_to(From, To), Points),
+    findall(Region,
+            ( member(Robot, Robots),
+              Robot :: transfer_regions(From, To, Regions),
+              member(Region, Regions) ),
+            Regions0),
+    sort(Regions0, Regions),
+    (   Regions == []
+    ->  Uses = Rest
+    ;   Uses = [Name-Regions|Rest]
     ).
 
 

@@ -136,7 +136,9 @@ method(perform(Jobs, Board)) :-
                        nb_setval('$proloop_board', none)).
 
 method(perform_job(job(Task, Action, Predecessors), Board)) :-
-    await_predecessors(self, Predecessors, Board),
+    default_timeout(Timeout),
+    deadline(Timeout, Deadline),
+    await_predecessors(self, Predecessors, Board, Deadline),
     self :: now(Start),
     catch(self :: Action, Error,
           ( Board :: failed(Task, Error),
@@ -146,6 +148,9 @@ method(perform_job(job(Task, Action, Predecessors), Board)) :-
 
 method(now(Seconds)) :-
     get_time(Seconds).
+
+%   A robot of its own knows no critical regions.
+method(transfer_regions(_From, _To, [])).
 
 method(pause(Seconds)) :-
     sleep(Seconds).
@@ -162,14 +167,18 @@ method(target_point(Target, Point)) :-
 
 %   The predecessors of a job may be another robot's: wait for them in
 %   steps of 50 ms of the robot's clock, and give up when any job of the
-%   run has failed, so that an error does not leave the others waiting.
-await_predecessors(Robot, Predecessors, Board) :-
+%   run has failed, so that an error does not leave the others waiting,
+%   or when the flag proloop_timeout runs out (wall time), so that jobs
+%   that wait for each other do not wait for ever.
+await_predecessors(Robot, Predecessors, Board, Deadline) :-
     (   Board :: finished(Predecessors)
     ->  true
     ;   Board :: failure(Task)
     ->  throw(error(existence_error(completed_task, Task), Robot))
+    ;   remaining(Deadline, 0)
+    ->  throw(time_limit_exceeded)
     ;   Robot :: pause(0.05),
-        await_predecessors(Robot, Predecessors, Board)
+        await_predecessors(Robot, Predecessors, Board, Deadline)
     ).
 
 %   A place that failed gives the reserved spot back: the workpiece is
@@ -245,13 +254,23 @@ method(position(Point)) :-
 %   carrying from A to B, the other from B to A) cannot both start.  On
 %   the way it enters the regions it only passes, as every motion does.
 method(transfer(Workpiece, Target)) :-
+    Workpiece :: get_val(at, From),
+    self :: target_point(Target, To),
+    self :: transfer_regions(From, To, Zones),
+    self :: enter_sections(Zones),
+    call_cleanup(super :: transfer(Workpiece, Target),
+                 maplist(leave, Zones)).
+
+%   transfer_regions(+From, +To, -Regions): the regions (critical
+%   sections) a transfer from cell point From to To holds from start to
+%   end: those where it picks and where it puts down, in the standard
+%   order of their names; none with `critical_sections` off.
+method(transfer_regions(From, To, Zones)) :-
     get_val(critical_sections, Use),
     (   Use == off
-    ->  super :: transfer(Workpiece, Target)
+    ->  Zones = []
     ;   arm_of(self, Cell, _),
         cell_sections(Cell, Regions),
-        Workpiece :: get_val(at, From),
-        self :: target_point(Target, To),
         get_val(approach, Approach),
         findall(Name,
                 ( member(Point, [From, To]),
@@ -261,10 +280,7 @@ method(transfer(Workpiece, Target)) :-
                   member(region(Name, Box), Regions),
                   inside(Near, Box) ),
                 Names),
-        sort(Names, Zones),
-        self :: enter_sections(Zones),
-        call_cleanup(super :: transfer(Workpiece, Target),
-                     maplist(leave, Zones))
+        sort(Names, Zones)
     ).
 
 %   The simulated arm's clock is its cell's: waiting lets the cell's
