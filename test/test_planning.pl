@@ -82,6 +82,30 @@ test(what_lies_on_a_staying_target_stays, [Jobs-Precs == [job(tp_w, transfer(tp_
     with_world([tp_left-[tp_a], tp_right-[tp_w]],
                tasks([on(tp_w, tp_a)], Jobs, Precs)).
 
+test(swap_two_places,
+     [Jobs-Precs == [ job(tp_a_aside, transfer(tp_a, tp_right)),
+                      job(tp_a, transfer(tp_a, point(50, 0, 15))),
+                      job(tp_b, transfer(tp_b, point(0, 0, 15))) ]-
+                    [prec(tp_a_aside, tp_a), prec(tp_a_aside, tp_b), prec(tp_b, tp_a)]]) :-
+    with_world([tp_left-[tp_a], tp_left-[tp_b]],
+               ( tp_a :: located(point(0, 0, 15)),
+                 tp_b :: located(point(50, 0, 16)),
+                 tasks([at(tp_a, point(50, 0, 15)), at(tp_b, point(0, 0, 15))], Jobs, Precs) )).
+
+test(at_a_place_already, [Jobs == []]) :-
+    with_world([tp_left-[tp_a]],
+               ( tp_a :: located(point(0, 0, 15)),
+                 tasks([at(tp_a, point(5, -5, 20))], Jobs, _) )).
+
+test(place_not_a_point, [throws(error(domain_error(place_point, tp_left), _))]) :-
+    with_world([tp_left-[tp_a]], tasks([at(tp_a, tp_left)], _, _)).
+
+test(two_workpieces_at_one_place,
+     [throws(error(domain_error(consistent_goal, [at(tp_a, point(0, 0, 15)),
+                                                  at(tp_b, point(3, 0, 15))]), _))]) :-
+    with_world([tp_left-[tp_a], tp_left-[tp_b]],
+               tasks([at(tp_a, point(0, 0, 15)), at(tp_b, point(3, 0, 15))], _, _)).
+
 test(no_aside_model, [throws(error(existence_error(aside_model, tp_x), _))]) :-
     with_world([tp_left-[tp_a, tp_x]],
                ( tp_planner :: set_val(aside, none),
@@ -262,6 +286,19 @@ test(jobs_waiting_for_each_other, [throws(time_limit_exceeded)]) :-
 
 test(bad_plan, [throws(error(type_error(plan, nothing), _))]) :-
     with_planning_cell(_, tp_planner :: execute(nothing, _)).
+
+test(execute_swaps_two_places) :-
+    with_planning_cell(Cell,
+        ( tp_planner :: [ plan([at(tp_c, point(275, -210, 95)), at(tp_d, point(225, -210, 95))],
+                               Plan),
+                          execute(Plan, _) ],
+          Plan = plan(problem(Tasks, _), _, _),
+          length(Tasks, 3),
+          cell_workpieces(Cell, Positions),
+          memberchk(workpiece(tp_c, _, point(XC, YC, _), free), Positions),
+          memberchk(workpiece(tp_d, _, point(XD, YD, _), free), Positions),
+          assertion(abs(XC - 275) < 5), assertion(abs(YC + 210) < 5),
+          assertion(abs(XD - 225) < 5), assertion(abs(YD + 210) < 5) )).
 
 test(execute_reports_a_robot_error, [throws(error(rvm1_error(_, 2, _), _))]) :-
     with_planning_cell(_,

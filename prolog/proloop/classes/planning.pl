@@ -29,9 +29,14 @@ schedule in seconds, default 0.1).
 
 A goal is a list of
 
-  - on(Workpiece, Target): Workpiece lies on Target, a model: a table, a
-    bin, another workpiece (a stack);
+  - on(Workpiece, Target): Workpiece lies on Target, a model (a table, a
+    bin, another workpiece: a stack) or a place point(X, Y, Z), the
+    workpiece's centre in cell coordinates;
+  - at(Workpiece, point(X, Y, Z)): the same for a place;
   - stack(Base, [W1, W2, ...]): W1 on Base, W2 on W1, and so on.
+
+A place holds one workpiece (and what is stacked on it); a workpiece
+within 15 mm of a place sideways and 20 mm up or down lies at it.
 
 Workpieces are workpiece instances whose `holder` is the model they lie
 on.  The tasks are the transfers (pick, place) the goal needs, one task
@@ -39,7 +44,7 @@ per workpiece that has to move, named after the workpiece:
 
   - a workpiece moves when its goal does not hold yet, when the
     workpiece below it moves, or when another workpiece is to be put
-    where it lies (on top of a workpiece);
+    where it lies (on top of a workpiece, or at a place);
   - a workpiece that lies on another one moves first (precedence), one
     that is to be put on a workpiece moves after everything in the way
     and after that workpiece's own move;
@@ -88,7 +93,7 @@ method(goal_relation(Goal, Wanted)) :-
 
 method(tasks(Goal, Jobs, Precedences)) :-
     goal_relation(Goal, Wanted),
-    findall(W-H, ( instance_of(W, workpiece), W :: get_val(holder, H) ), Holders),
+    findall(W-H, ( instance_of(W, workpiece), lies_on(W, Wanted, H) ), Holders),
     moving(Wanted, Holders, Moving),
     get_val(aside, Aside),
     derive(Moving, Wanted, Holders, Aside, Jobs, Precedences).
@@ -199,6 +204,12 @@ goal_relation(Goal, Wanted) :-
     (   append(_, [W, W|_], Sorted)
     ->  findall(on(W, T), member(W-T, Wanted), Conflict),
         domain_error(consistent_goal, Conflict)
+    ;   select(W1-P1, Wanted, Others),
+        P1 = point(_, _, _),
+        member(W2-P2, Others),
+        P2 = point(_, _, _),
+        near(P1, P2)
+    ->  domain_error(consistent_goal, [at(W1, P1), at(W2, P2)])
     ;   true
     ),
     forall(member(W-_, Wanted), goal_chain_ends(W, Wanted, [W])).
@@ -208,6 +219,10 @@ goal_pairs(Part, Pairs, Rest) :-
     ->  instantiation_error(Part)
     ;   Part = on(W, T)
     ->  goal_objects(W, T),
+        Pairs = [W-T|Rest]
+    ;   Part = at(W, T)
+    ->  must_be_place(T),
+        goal_objects(W, T),
         Pairs = [W-T|Rest]
     ;   Part = stack(Base, Workpieces)
     ->  must_be(list, Workpieces),
@@ -222,14 +237,24 @@ stack_pairs([W|Ws], Below, [W-Below|Pairs], Rest) :-
 
 goal_objects(W, T) :-
     must_be(atom, W),
-    must_be(atom, T),
     (   instance_of(W, workpiece)
     ->  true
     ;   existence_error(workpiece, W)
     ),
-    (   instance_of(T, environment_model)
-    ->  true
-    ;   existence_error(environment_model, T)
+    (   T = point(_, _, _)
+    ->  must_be_place(T)
+    ;   must_be(atom, T),
+        (   instance_of(T, environment_model)
+        ->  true
+        ;   existence_error(environment_model, T)
+        )
+    ).
+
+must_be_place(Place) :-
+    (   Place = point(X, Y, Z)
+    ->  maplist(must_be(number), [X, Y, Z])
+    ;   must_be(nonvar, Place),
+        domain_error(place_point, Place)
     ).
 
 goal_chain_ends(W, Wanted, Seen) :-
@@ -246,6 +271,33 @@ goal_chain_ends(W, Wanted, Seen) :-
 		 /*******************************
 		 *             TASKS            *
 		 *******************************/
+
+%   lies_on(+W, +Wanted, -Holder): what W lies on as far as the goal is
+%   concerned: its holder, or the place of the goal it lies at.
+lies_on(W, Wanted, Holder) :-
+    W :: [get_val(holder, Holder0), get_val(at, At)],
+    (   \+ instance_of(Holder0, workpiece),
+        At = point(_, _, _),
+        member(_-Place, Wanted),
+        Place = point(_, _, _),
+        near(At, Place)
+    ->  Holder = Place
+    ;   Holder = Holder0
+    ).
+
+%   A workpiece within 15 mm of a place, sideways, and 20 mm, up or down,
+%   is at that place.
+near(point(X1, Y1, Z1), point(X2, Y2, Z2)) :-
+    abs(X1 - X2) < 15,
+    abs(Y1 - Y2) < 15,
+    abs(Z1 - Z2) < 20.
+
+%   A workpiece and a place hold one workpiece on top.
+holds_one(Target) :-
+    (   Target = point(_, _, _)
+    ->  true
+    ;   instance_of(Target, workpiece)
+    ).
 
 %   moving(+Wanted, +Holders, -Moving): the workpieces that must move, as
 %   a fixpoint of the rules in the module header.
@@ -271,14 +323,14 @@ ord_union_all(A, B, C) :-
     sort(AB, C).
 
 %   X lies on V and must make way: V is a workpiece that moves, or
-%   another workpiece is to be put on the workpiece V.
+%   another workpiece is to be put on the workpiece or at the place V.
 must_make_way(_X, V, Moving, _Wanted) :-
     memberchk(V, Moving),
     !.
 must_make_way(X, V, _Moving, Wanted) :-
     member(W-V, Wanted),
     W \== X,
-    instance_of(V, workpiece),
+    holds_one(V),
     !.
 
 %   derive(+Moving, +Wanted, +Holders, +Aside, -Jobs, -Precedences) makes
@@ -351,7 +403,7 @@ edge(Moving, Wanted, Holders, Split, edge(clear(X), XT, WT)) :-
     member(W-T, Wanted),                    % X lies where W is to go
     member(X-T, Holders),
     X \== W,
-    instance_of(T, workpiece),
+    holds_one(T),
     memberchk(X, Moving),
     memberchk(W, Moving),
     lift_task(X, Split, XT),
@@ -424,6 +476,8 @@ target_point(Target, Where, point(X, Y, Z)) :-
     !,
     Target :: get_val(height, Height),
     Z is Z0 + Height + 1.
+target_point(point(X, Y, Z), _, point(X, Y, Z)) :-
+    !.
 target_point(Target, _, Point) :-
     Target :: drop_point(Point).
 
