@@ -122,7 +122,9 @@ device_item(Cell, Device, Item) :-
 %   A workpiece: code is its barcode once a reader identified it
 %   (`unknown` before), at its position (`unknown` while carried), holder
 %   the robot carrying it or the model it lies on (`none` if neither is
-%   known).
+%   known), height its size in mm from bottom to top (from the cell
+%   description's size/3, default 30).  Another workpiece can lie on it:
+%   its drop_point/1 is on top of it.
 
 class(workpiece, environment_model, [code = unknown, at = unknown, holder = none,
                                      height = 30]).

@@ -19,7 +19,7 @@
 
 /** <module> Robot classes
 
-    robot                    holding, approach
+    robot                    holding, approach, rest
       rv_m1                  speed, positions, critical_sections, pitch, roll,
                            sections, section_waits
 
@@ -36,8 +36,19 @@
     cell, a place of the cell description.  The workpiece model then lies
     on Target.
   - holding(-Workpiece): the workpiece held, or `none`.
+  - transfer(+Workpiece, +Target): pick, place and back to the point
+    `rest` (unless it is `none`), where the robot waits between tasks.
+  - perform(+Jobs, +Board): runs the robot's share of a plan of
+    library(proloop/classes/planning): each job(Task, Action,
+    Predecessors) in order, Action a message to the robot, once the
+    Board (the planner) reports its predecessors done; reports each job
+    done or failed to the Board.
+  - now(-Seconds), pause(+Seconds): the robot's clock, and letting its
+    time pass (the wall clock here; a simulated arm's is its cell's).
+  - transfer_regions(+From, +To, -Regions): the critical regions a
+    transfer holds throughout (none here).
 
-Both are built on move(Point), move_straight(Point) and grip(State),
+Pick and place are built on move(Point), move_straight(Point) and grip(State),
 which a subclass implements; `approach` is the height in mm above the
 workpiece from which pick and place go straight down.
 
@@ -55,6 +66,10 @@ collision, 2 a command the controller could not execute).
   - move_straight(+Target): straight line, to a register or a point
   - where(-Pose): pose(X,Y,Z,P,R) in the arm's frame, as `WH` answers
   - position(-Point): the tool point in cell coordinates
+  - estimate(transfer(+From, +To), -Seconds): how long transfer/2 takes
+    between two cell points
+  - transfer_regions(+From, +To, -Regions): the regions where it picks
+    and puts down
 
 Points in the cell frame are reached with the tool pointing down, pitch
 and roll given by the variables `pitch` (-90) and `roll` (0).
@@ -65,7 +80,9 @@ first enters the critical section of that name (declared on first use
 with the region's box).  The robot holds it while its tool point stays
 in the region and leaves it after the first motion that ends outside;
 `section_waits` counts the sections it found held by another robot and
-waited for.  An arm stopped by an error keeps the sections of the regions
+waited for.  Sections are entered in the standard order of their names,
+first come, first served; a transfer enters the regions where it picks
+and where it puts down before it starts and holds them to its end.  An arm stopped by an error keeps the sections of the regions
 it stopped in, so that no other robot runs into it.
 The path of a joint-interpolated motion is not straight: the regions of a
 cell must be drawn with room for that.  A motion to a register defined
