@@ -156,7 +156,7 @@ chart(Rows) :-
               bar_colour(Kind, Colour),
               Bar = bar(Label, V, s, Colour) ),
             Bars),
-    svg_bar_chart('out/bench/planning.svg', 'Plan and run length (s)', Bars).
+    svg_bar_chart('out/bench/planning.svg', 'Plan and run length (s)', Bars, linear).
 
 bar_colour(plan, '#4c78a8').
 bar_colour(run, '#f58518').

@@ -1,9 +1,11 @@
 :- module(bench_report,
           [ best_time/3,                % :Goal, +Runs, -Seconds
             write_text_file/2,          % +File, +Text
-            svg_bar_chart/3             % +File, +Title, +Bars
+            svg_bar_chart/3,            % +File, +Title, +Bars
+            svg_bar_chart/4             % +File, +Title, +Bars, +Scale
           ]).
 :- use_module(library(apply)).
+:- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(filesex)).
 
@@ -51,27 +53,42 @@ write_text_file(File, Text) :-
 %   often span orders of magnitude, hence the logarithmic axis.
 
 svg_bar_chart(File, Title, Bars) :-
+    svg_bar_chart(File, Title, Bars, log).
+
+%!  svg_bar_chart(+File, +Title, +Bars, +Scale) is det.
+%
+%   As svg_bar_chart/3 on a `log` or `linear` Scale; figures of one
+%   order of magnitude compare better on a linear one.
+
+svg_bar_chart(File, Title, Bars, Scale) :-
+    must_be(oneof([log, linear]), Scale),
     length(Bars, N),
     Height is 60 + N*34,
     maplist([bar(_, V, _, _), V]>>true, Bars, Values),
     max_list(Values, Max),
-    AxisMax is 10**ceiling(log10(max(10, Max))),
+    (   Scale == log
+    ->  AxisMax is 10**ceiling(log10(max(10, Max)))
+    ;   AxisMax is max(Max, 1.0e-9)
+    ),
     file_directory_name(File, Dir),
     make_directory_path(Dir),
     setup_call_cleanup(
         open(File, write, Out),
         ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="820" height="~d" font-family="sans-serif" font-size="13">~n', [Height]),
           format(Out, '<rect width="100%" height="100%" fill="white"/>~n', []),
-          format(Out, '<text x="10" y="22" font-size="15" font-weight="bold">~w (log scale)</text>~n', [Title]),
-          foldl(svg_bar(Out, AxisMax), Bars, 0, _),
+          format(Out, '<text x="10" y="22" font-size="15" font-weight="bold">~w (~w scale)</text>~n', [Title, Scale]),
+          foldl(svg_bar(Out, Scale, AxisMax), Bars, 0, _),
           format(Out, '</svg>~n', [])
         ),
         close(Out)).
 
-svg_bar(Out, AxisMax, bar(Label, Value, Unit, Colour), I, I1) :-
+svg_bar(Out, Scale, AxisMax, bar(Label, Value, Unit, Colour), I, I1) :-
     I1 is I + 1,
     Y is 40 + I*34,
-    Width is max(2, 400 * log10(max(1, Value)) / log10(AxisMax)),
+    (   Scale == log
+    ->  Width is max(2, 400 * log10(max(1, Value)) / log10(AxisMax))
+    ;   Width is max(2, 400 * Value / AxisMax)
+    ),
     TextY is Y + 17,
     format(Out, '<text x="10" y="~d">~w</text>~n', [TextY, Label]),
     format(Out, '<rect x="300" y="~d" width="~1f" height="24" fill="~w"/>~n', [Y, Width, Colour]),
