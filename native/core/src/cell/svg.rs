@@ -70,6 +70,18 @@ impl View {
     }
 }
 
+/// Fixtures one behind the other share a corner in a side view: a label
+/// that would cover one already placed moves up a line.
+fn free_label_y(placed: &mut Vec<(f64, f64)>, x: f64, mut y: f64) -> f64 {
+    const LINE: f64 = 14.0;
+    const LABEL_WIDTH: f64 = 80.0;
+    while placed.iter().any(|(px, py)| (px - x).abs() < LABEL_WIDTH && (py - y).abs() < LINE) {
+        y -= LINE;
+    }
+    placed.push((x, y));
+    y
+}
+
 fn conveyor_outline(from: [f64; 2], to: [f64; 2], width: f64, height: f64) -> Vec<[f64; 3]> {
     let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
     let length = (dx * dx + dy * dy).sqrt().max(1e-9);
@@ -134,6 +146,7 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
         let _ = writeln!(out, r#"<text x="{:.0}" y="{:.0}">{title}</text>"#, view.origin[0], MARGIN - 10.0);
         let frame = Bounds::from_corners(extent.min, extent.max);
         view.rect(&mut out, &frame, r##"fill="none" stroke="#ccc""##);
+        let mut labels = Vec::new();
         for fixture in &description.fixtures {
             let fill = match fixture.kind {
                 FixtureKind::Table => "#d9c8a9",
@@ -142,11 +155,12 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
             };
             view.rect(&mut out, &fixture.bounds, &format!(r##"fill="{fill}" stroke="#555""##));
             let (x, y) = view.point(fixture.bounds.max);
+            let y = free_label_y(&mut labels, x + 2.0, y - 2.0);
             let _ = writeln!(
                 out,
                 r##"<text x="{:.1}" y="{:.1}" fill="#555">{}</text>"##,
                 x + 2.0,
-                y - 2.0,
+                y,
                 escape(&fixture.name)
             );
         }
@@ -298,6 +312,17 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert_eq!(svg.matches("<path").count(), 2, "a cross in each view");
         assert!(svg.contains("collisions: 1"));
+    }
+
+    #[test]
+    fn labels_at_one_corner_move_apart() {
+        let mut placed = Vec::new();
+        let first = free_label_y(&mut placed, 100.0, 50.0);
+        let second = free_label_y(&mut placed, 100.0, 50.0);
+        let elsewhere = free_label_y(&mut placed, 400.0, 50.0);
+        assert_eq!(first, 50.0);
+        assert_eq!(second, 36.0);
+        assert_eq!(elsewhere, 50.0);
     }
 
     #[test]
