@@ -71,7 +71,12 @@ pub fn event(event: &Event) -> String {
         EventKind::Finished { arm, command, reply } => {
             format!("finished({},{},{})", atom(arm), string(command), string(reply))
         }
-        EventKind::Refused { arm, command, code, reason } => {
+        EventKind::Refused {
+            arm,
+            command,
+            code,
+            reason,
+        } => {
             format!("refused({},{},{code},{})", atom(arm), string(command), string(reason))
         }
         EventKind::Stopped { arm, command } => format!("stopped({},{})", atom(arm), string(command)),
@@ -96,7 +101,12 @@ pub fn workpiece(state: &WorkpieceState, arms: &[&str]) -> String {
         Some(arm) => format!("carried_by({})", atom(arm)),
         None => "free".to_string(),
     };
-    format!("workpiece({},{},{},{holder})", atom(&state.name), atom(&state.barcode), point(&state.at))
+    format!(
+        "workpiece({},{},{},{holder})",
+        atom(&state.name),
+        atom(&state.barcode),
+        point(&state.at)
+    )
 }
 
 #[cfg(test)]
@@ -121,8 +131,15 @@ mod tests {
     fn collision_bodies_are_arm_link_pairs() {
         let event = Event {
             time: 1.5,
-            kind: EventKind::Collision { first: "arm1/hand".into(), second: "table1".into(), at: [1.0, 2.0, 3.0] },
+            kind: EventKind::Collision {
+                first: "arm1/hand".into(),
+                second: "table1".into(),
+                at: [1.0, 2.0, 3.0],
+            },
         };
-        assert_eq!(super::event(&event), "event(1.5,collision('arm1'/'hand','table1',point(1.0,2.0,3.0)))");
+        assert_eq!(
+            super::event(&event),
+            "event(1.5,collision('arm1'/'hand','table1',point(1.0,2.0,3.0)))"
+        );
     }
 }

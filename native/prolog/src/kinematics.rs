@@ -3,7 +3,9 @@
 //! The geometry in force is process-wide, as an arm's is: every thread that
 //! transforms poses sees the figures last set by `rvm1_set_geometry/1`.
 
-use crate::terms::{raise, raise_domain_message, read_list, unify_atom, unify_five_floats, unify_list, KnownAtom, KnownFunctor, Scratch};
+use crate::terms::{
+    raise, raise_domain_message, read_list, unify_atom, unify_five_floats, unify_list, KnownAtom, KnownFunctor, Scratch,
+};
 use proloop_core::kinematics::{backward, backward_batch, forward, Geometry, JointRange, Joints, Pose};
 use std::sync::RwLock;
 use swipl::prelude::*;
@@ -166,7 +168,10 @@ mod tests {
 
     #[test]
     fn geometry_survives_the_flat_term_layout() {
-        let geometry = Geometry { tool_length: 55.5, ..Geometry::default() };
+        let geometry = Geometry {
+            tool_length: 55.5,
+            ..Geometry::default()
+        };
         assert_eq!(geometry_from(geometry_values(&geometry)), geometry);
     }
 }

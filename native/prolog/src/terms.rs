@@ -17,7 +17,10 @@ pub enum Fault {
     NotNumber(term_t),
     NotList(term_t),
     /// The term is not of the expected shape; the atom names the domain.
-    Malformed { domain: &'static str, culprit: term_t },
+    Malformed {
+        domain: &'static str,
+        culprit: term_t,
+    },
 }
 
 /// Raises `fault` as an ISO error in `context`.
@@ -62,11 +65,17 @@ pub struct KnownFunctor {
 
 impl KnownFunctor {
     pub const fn new(name: &'static str, arity: usize) -> Self {
-        KnownFunctor { name, arity, handle: OnceLock::new() }
+        KnownFunctor {
+            name,
+            arity,
+            handle: OnceLock::new(),
+        }
     }
 
     pub fn get(&self) -> functor_t {
-        *self.handle.get_or_init(|| unsafe { fli::PL_new_functor(new_atom(self.name), self.arity as _) })
+        *self
+            .handle
+            .get_or_init(|| unsafe { fli::PL_new_functor(new_atom(self.name), self.arity as _) })
     }
 }
 
@@ -78,7 +87,10 @@ pub struct KnownAtom {
 
 impl KnownAtom {
     pub const fn new(name: &'static str) -> Self {
-        KnownAtom { name, handle: OnceLock::new() }
+        KnownAtom {
+            name,
+            handle: OnceLock::new(),
+        }
     }
 
     pub fn get(&self) -> atom_t {
@@ -158,7 +170,16 @@ pub fn unify_five_floats(term: term_t, functor: &KnownFunctor, values: &[f64; 5]
             term,
             fli::PL_FUNCTOR as std::os::raw::c_int,
             functor.get(),
-            float, a, float, b, float, c, float, d, float, e,
+            float,
+            a,
+            float,
+            b,
+            float,
+            c,
+            float,
+            d,
+            float,
+            e,
         ) != 0
     }
 }

@@ -82,13 +82,17 @@ fn pose_from_urdf(origin: &urdf_rs::Pose) -> Pose {
 fn shape_from_urdf(geometry: &urdf_rs::Geometry) -> Result<LinkShape, ModelError> {
     let mm = |v: f64| (v * METRE) as f32;
     Ok(match geometry {
-        urdf_rs::Geometry::Box { size } => LinkShape::Cuboid { half_extents: size.0.map(|v| mm(v) / 2.0) },
-        urdf_rs::Geometry::Capsule { radius, length } => {
-            LinkShape::Capsule { half_length: mm(*length) / 2.0, radius: mm(*radius) }
-        }
-        urdf_rs::Geometry::Cylinder { radius, length } => {
-            LinkShape::Cylinder { half_length: mm(*length) / 2.0, radius: mm(*radius) }
-        }
+        urdf_rs::Geometry::Box { size } => LinkShape::Cuboid {
+            half_extents: size.0.map(|v| mm(v) / 2.0),
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => LinkShape::Capsule {
+            half_length: mm(*length) / 2.0,
+            radius: mm(*radius),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => LinkShape::Cylinder {
+            half_length: mm(*length) / 2.0,
+            radius: mm(*radius),
+        },
         urdf_rs::Geometry::Sphere { radius } => LinkShape::Sphere { radius: mm(*radius) },
         urdf_rs::Geometry::Mesh { filename, .. } => {
             return Err(ModelError(format!(
@@ -118,21 +122,30 @@ impl ArmModel {
     /// child of the one before, and an optional fixed joint to the tool point.
     fn from_robot(robot: &urdf_rs::Robot) -> Result<ArmModel, ModelError> {
         let link = |name: &str| -> Result<LinkModel, ModelError> {
-            let urdf_link =
-                robot.links.iter().find(|l| l.name == name).ok_or_else(|| ModelError(format!("no link {name:?}")))?;
+            let urdf_link = robot
+                .links
+                .iter()
+                .find(|l| l.name == name)
+                .ok_or_else(|| ModelError(format!("no link {name:?}")))?;
             let shapes = urdf_link
                 .collision
                 .iter()
                 .map(|c| Ok((pose_from_urdf(&c.origin), shape_from_urdf(&c.geometry)?)))
                 .collect::<Result<Vec<_>, ModelError>>()?;
-            Ok(LinkModel { name: name.to_string(), shapes })
+            Ok(LinkModel {
+                name: name.to_string(),
+                shapes,
+            })
         };
         let mut joints = Vec::with_capacity(5);
         let mut links = Vec::with_capacity(6);
         let mut parent: Option<String> = None;
         for name in JOINT_NAMES {
-            let joint =
-                robot.joints.iter().find(|j| j.name == name).ok_or_else(|| ModelError(format!("no joint {name:?}")))?;
+            let joint = robot
+                .joints
+                .iter()
+                .find(|j| j.name == name)
+                .ok_or_else(|| ModelError(format!("no joint {name:?}")))?;
             if joint.joint_type != urdf_rs::JointType::Revolute {
                 return Err(ModelError(format!("joint {name:?} must be revolute")));
             }
@@ -150,7 +163,9 @@ impl ArmModel {
             let (lower, upper) = (joint.limit.lower.to_degrees(), joint.limit.upper.to_degrees());
             let speed = joint.limit.velocity.to_degrees();
             if !(lower <= upper && speed > 0.0 && speed.is_finite()) {
-                return Err(ModelError(format!("joint {name:?} needs limits lower <= upper and a positive velocity")));
+                return Err(ModelError(format!(
+                    "joint {name:?} needs limits lower <= upper and a positive velocity"
+                )));
             }
             joints.push(JointModel {
                 origin: pose_from_urdf(&joint.origin),
@@ -233,9 +248,11 @@ mod tests {
     fn chain_tool_point_agrees_with_the_forward_transformation() {
         let model = ArmModel::rv_m1().unwrap();
         let geometry = model.geometry();
-        for angles in
-            [[0.0, 0.0, 0.0, 0.0, 0.0], [30.0, 45.0, -60.0, -20.0, 10.0], [-120.0, 90.0, -110.0, -90.0, 170.0]]
-        {
+        for angles in [
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [30.0, 45.0, -60.0, -20.0, 10.0],
+            [-120.0, 90.0, -110.0, -90.0, 170.0],
+        ] {
             let (_, tool) = model.link_poses(Pose::IDENTITY, &angles);
             let pose = forward(&geometry, &Joints(angles));
             let t = tool.translation;

@@ -30,7 +30,11 @@ pub enum Command {
     /// `MJ w,s,e,p,r`: turn each joint by a relative angle.
     MoveJoints([f64; 5]),
     /// `MS n[,k][,O|C]`: straight-line move to position n.
-    MoveStraight { position: u16, points: u32, grip: Option<Grip> },
+    MoveStraight {
+        position: u16,
+        points: u32,
+        grip: Option<Grip>,
+    },
     /// `DW dx,dy,dz`: straight-line move by an increment.
     Draw([f64; 3]),
     /// `PD n,x,y,z[,p[,r]]`: define position n.
@@ -73,8 +77,15 @@ pub fn parse(text: &str) -> Result<Command, ParseError> {
     let (mnemonic, rest) = text.split_at(split);
     let mnemonic = mnemonic.to_ascii_uppercase();
     let rest = rest.trim();
-    let arguments: Vec<&str> = if rest.is_empty() { Vec::new() } else { rest.split(',').map(str::trim).collect() };
-    let arguments = Arguments { mnemonic: &mnemonic, items: &arguments };
+    let arguments: Vec<&str> = if rest.is_empty() {
+        Vec::new()
+    } else {
+        rest.split(',').map(str::trim).collect()
+    };
+    let arguments = Arguments {
+        mnemonic: &mnemonic,
+        items: &arguments,
+    };
     match mnemonic.as_str() {
         "NT" => arguments.none(Command::Nest),
         "OG" => arguments.none(Command::Origin),
@@ -85,7 +96,10 @@ pub fn parse(text: &str) -> Result<Command, ParseError> {
         "RS" => arguments.none(Command::Reset),
         "MO" => {
             arguments.count(1, 2)?;
-            Ok(Command::MoveTo { position: arguments.position(0)?, grip: arguments.grip(1)? })
+            Ok(Command::MoveTo {
+                position: arguments.position(0)?,
+                grip: arguments.grip(1)?,
+            })
         }
         "MP" => {
             arguments.count(3, 5)?;
@@ -114,11 +128,18 @@ pub fn parse(text: &str) -> Result<Command, ParseError> {
         }
         "DW" => {
             arguments.count(3, 3)?;
-            Ok(Command::Draw([arguments.number(0)?, arguments.number(1)?, arguments.number(2)?]))
+            Ok(Command::Draw([
+                arguments.number(0)?,
+                arguments.number(1)?,
+                arguments.number(2)?,
+            ]))
         }
         "PD" => {
             arguments.count(4, 6)?;
-            Ok(Command::Define { position: arguments.position(0)?, pose: arguments.pose(1)? })
+            Ok(Command::Define {
+                position: arguments.position(0)?,
+                pose: arguments.pose(1)?,
+            })
         }
         "HE" => {
             arguments.count(1, 1)?;
@@ -155,7 +176,11 @@ impl Arguments<'_> {
     fn count(&self, min: usize, max: usize) -> Result<(), ParseError> {
         let n = self.items.len();
         if n < min || n > max {
-            let wanted = if min == max { format!("{min}") } else { format!("{min} to {max}") };
+            let wanted = if min == max {
+                format!("{min}")
+            } else {
+                format!("{min} to {max}")
+            };
             return error(format!("{} takes {wanted} arguments, got {n}", self.mnemonic));
         }
         Ok(())
@@ -186,13 +211,22 @@ impl Arguments<'_> {
             None => Ok(None),
             Some("O") => Ok(Some(Grip::Open)),
             Some("C") => Ok(Some(Grip::Closed)),
-            Some(other) => error(format!("{}: gripper state must be O or C, not {other:?}", self.mnemonic)),
+            Some(other) => error(format!(
+                "{}: gripper state must be O or C, not {other:?}",
+                self.mnemonic
+            )),
         }
     }
 
     /// x, y, z and optional pitch and roll (0 when left out) from `start`.
     fn pose(&self, start: usize) -> Result<Pose, ParseError> {
-        let optional = |index: usize| if index < self.items.len() { self.number(index) } else { Ok(0.0) };
+        let optional = |index: usize| {
+            if index < self.items.len() {
+                self.number(index)
+            } else {
+                Ok(0.0)
+            }
+        };
         Ok(Pose::new(
             self.number(start)?,
             self.number(start + 1)?,
@@ -211,16 +245,64 @@ mod tests {
     fn reads_the_subset() {
         assert_eq!(parse("NT"), Ok(Command::Nest));
         assert_eq!(parse(" og "), Ok(Command::Origin));
-        assert_eq!(parse("MO 12,C"), Ok(Command::MoveTo { position: 12, grip: Some(Grip::Closed) }));
-        assert_eq!(parse("MO 3"), Ok(Command::MoveTo { position: 3, grip: None }));
-        assert_eq!(parse("MP 300, 0, 50, -90, 0"), Ok(Command::MovePose(Pose::new(300.0, 0.0, 50.0, -90.0, 0.0))));
-        assert_eq!(parse("MP +300,.5,50"), Ok(Command::MovePose(Pose::new(300.0, 0.5, 50.0, 0.0, 0.0))));
-        assert_eq!(parse("MJ 10,0,0,0,-5"), Ok(Command::MoveJoints([10.0, 0.0, 0.0, 0.0, -5.0])));
-        assert_eq!(parse("MS 4"), Ok(Command::MoveStraight { position: 4, points: 0, grip: None }));
-        assert_eq!(parse("MS 4,O"), Ok(Command::MoveStraight { position: 4, points: 0, grip: Some(Grip::Open) }));
-        assert_eq!(parse("MS 4,9,C"), Ok(Command::MoveStraight { position: 4, points: 9, grip: Some(Grip::Closed) }));
+        assert_eq!(
+            parse("MO 12,C"),
+            Ok(Command::MoveTo {
+                position: 12,
+                grip: Some(Grip::Closed)
+            })
+        );
+        assert_eq!(
+            parse("MO 3"),
+            Ok(Command::MoveTo {
+                position: 3,
+                grip: None
+            })
+        );
+        assert_eq!(
+            parse("MP 300, 0, 50, -90, 0"),
+            Ok(Command::MovePose(Pose::new(300.0, 0.0, 50.0, -90.0, 0.0)))
+        );
+        assert_eq!(
+            parse("MP +300,.5,50"),
+            Ok(Command::MovePose(Pose::new(300.0, 0.5, 50.0, 0.0, 0.0)))
+        );
+        assert_eq!(
+            parse("MJ 10,0,0,0,-5"),
+            Ok(Command::MoveJoints([10.0, 0.0, 0.0, 0.0, -5.0]))
+        );
+        assert_eq!(
+            parse("MS 4"),
+            Ok(Command::MoveStraight {
+                position: 4,
+                points: 0,
+                grip: None
+            })
+        );
+        assert_eq!(
+            parse("MS 4,O"),
+            Ok(Command::MoveStraight {
+                position: 4,
+                points: 0,
+                grip: Some(Grip::Open)
+            })
+        );
+        assert_eq!(
+            parse("MS 4,9,C"),
+            Ok(Command::MoveStraight {
+                position: 4,
+                points: 9,
+                grip: Some(Grip::Closed)
+            })
+        );
         assert_eq!(parse("DW 0,0,-20"), Ok(Command::Draw([0.0, 0.0, -20.0])));
-        assert_eq!(parse("PD 5,1,2,3"), Ok(Command::Define { position: 5, pose: Pose::new(1.0, 2.0, 3.0, 0.0, 0.0) }));
+        assert_eq!(
+            parse("PD 5,1,2,3"),
+            Ok(Command::Define {
+                position: 5,
+                pose: Pose::new(1.0, 2.0, 3.0, 0.0, 0.0)
+            })
+        );
         assert_eq!(parse("HE 629"), Ok(Command::Here(629)));
         assert_eq!(parse("SP 9,H"), Ok(Command::Speed(9)));
         assert_eq!(parse("GO"), Ok(Command::Gripper(Grip::Open)));

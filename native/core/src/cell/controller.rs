@@ -31,7 +31,10 @@ pub enum Action {
     /// Done at once.
     None,
     /// Play the trajectory, then set the gripper if asked.
-    Move { trajectory: Trajectory, grip_after: Option<Grip> },
+    Move {
+        trajectory: Trajectory,
+        grip_after: Option<Grip>,
+    },
     /// Open or close the gripper (takes [`GRIP_TIME`]).
     Grip(Grip),
     /// Let the given number of seconds pass.
@@ -49,11 +52,19 @@ pub struct Outcome {
 
 impl Outcome {
     fn done(reply: String) -> Self {
-        Outcome { reply, action: Action::None, refusal: None }
+        Outcome {
+            reply,
+            action: Action::None,
+            refusal: None,
+        }
     }
 
     fn act(action: Action) -> Self {
-        Outcome { reply: String::new(), action, refusal: None }
+        Outcome {
+            reply: String::new(),
+            action,
+            refusal: None,
+        }
     }
 }
 
@@ -193,7 +204,11 @@ impl Controller {
 
     fn refuse(&mut self, reason: String) -> Outcome {
         self.error = COMMAND_ERROR;
-        Outcome { reply: String::new(), action: Action::None, refusal: Some(reason) }
+        Outcome {
+            reply: String::new(),
+            action: Action::None,
+            refusal: Some(reason),
+        }
     }
 
     fn joint_move(&mut self, target: [f64; 5], grip_after: Option<Grip>) -> Outcome {
@@ -238,7 +253,10 @@ mod tests {
     fn where_replies_one_decimal() {
         let mut c = controller();
         assert_eq!(run(&mut c, "WH").reply, "160.0,0.0,371.0,-90.0,0.0");
-        assert_eq!(where_reply(&Pose::new(-0.04, 1.25, 2.0, 0.0, 0.0)), "0.0,1.3,2.0,0.0,0.0");
+        assert_eq!(
+            where_reply(&Pose::new(-0.04, 1.25, 2.0, 0.0, 0.0)),
+            "0.0,1.3,2.0,0.0,0.0"
+        );
     }
 
     #[test]

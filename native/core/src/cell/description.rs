@@ -137,7 +137,10 @@ impl Description {
     pub fn parse(text: &str) -> Result<Description, DescriptionError> {
         let mut description = Description::default();
         for (index, line) in text.lines().enumerate() {
-            let fail = |reason: String| DescriptionError { line: index + 1, reason };
+            let fail = |reason: String| DescriptionError {
+                line: index + 1,
+                reason,
+            };
             if line.trim().is_empty() {
                 continue;
             }
@@ -156,7 +159,12 @@ impl Description {
             "arm" => {
                 let [x, y, z, yaw] = fields.numbers()?;
                 let urdf = fields.rest().map(PathBuf::from);
-                self.arms.push(ArmSpec { name, base: [x, y, z], yaw, urdf });
+                self.arms.push(ArmSpec {
+                    name,
+                    base: [x, y, z],
+                    yaw,
+                    urdf,
+                });
             }
             "workpiece" => {
                 let [width, depth, height, mass, x, y, z] = fields.numbers()?;
@@ -175,9 +183,18 @@ impl Description {
             "conveyor" => {
                 let [x1, y1, x2, y2, height, width, speed] = fields.numbers()?;
                 if width <= 0.0 || (x1 == x2 && y1 == y2) {
-                    return Err(format!("conveyor {name}: needs a positive width and two different ends"));
+                    return Err(format!(
+                        "conveyor {name}: needs a positive width and two different ends"
+                    ));
                 }
-                self.conveyors.push(ConveyorSpec { name, from: [x1, y1], to: [x2, y2], height, width, speed });
+                self.conveyors.push(ConveyorSpec {
+                    name,
+                    from: [x1, y1],
+                    to: [x2, y2],
+                    height,
+                    width,
+                    speed,
+                });
                 fields.end()?;
             }
             "table" | "bin" | "magazine" => {

@@ -99,7 +99,11 @@ impl Event {
     /// One line of the JSON-lines trace, without the newline.
     pub fn json_line(&self) -> String {
         let field = |name: &str, value: &str| format!(",{}:{}", json_string(name), json_string(value));
-        let mut line = format!("{{\"time\":{:.3},\"event\":{}", self.time, json_string(self.kind.name()));
+        let mut line = format!(
+            "{{\"time\":{:.3},\"event\":{}",
+            self.time,
+            json_string(self.kind.name())
+        );
         match &self.kind {
             EventKind::Started { arm, command } | EventKind::Stopped { arm, command } => {
                 line += &field("arm", arm);
@@ -110,7 +114,12 @@ impl Event {
                 line += &field("command", command);
                 line += &field("reply", reply);
             }
-            EventKind::Refused { arm, command, code, reason } => {
+            EventKind::Refused {
+                arm,
+                command,
+                code,
+                reason,
+            } => {
                 line += &field("arm", arm);
                 line += &field("command", command);
                 let _ = write!(line, ",\"code\":{code}");
@@ -156,7 +165,11 @@ mod tests {
     fn json_line_carries_the_fields() {
         let event = Event {
             time: 1.5,
-            kind: EventKind::Finished { arm: "arm1".into(), command: "WH".into(), reply: "1.0,2.0,3.0,4.0,5.0".into() },
+            kind: EventKind::Finished {
+                arm: "arm1".into(),
+                command: "WH".into(),
+                reply: "1.0,2.0,3.0,4.0,5.0".into(),
+            },
         };
         assert_eq!(
             event.json_line(),

@@ -86,7 +86,10 @@ struct Activity {
 }
 
 enum Work {
-    Move { trajectory: Trajectory, grip_after: Option<Grip> },
+    Move {
+        trajectory: Trajectory,
+        grip_after: Option<Grip>,
+    },
     Grip(Grip),
     Wait(f64),
 }
@@ -138,7 +141,10 @@ impl Cell {
                 Some(path) => ArmModel::from_urdf_file(path),
                 None => ArmModel::rv_m1(),
             };
-            models.push(model.map_err(|error| CellError::Model { arm: arm.name.clone(), error })?);
+            models.push(model.map_err(|error| CellError::Model {
+                arm: arm.name.clone(),
+                error,
+            })?);
         }
         let arms = description
             .arms
@@ -192,7 +198,10 @@ impl Cell {
         self.arms
             .iter()
             .position(|a| a.name == name)
-            .ok_or_else(|| CellError::UnknownDevice { kind: "arm", name: name.to_string() })
+            .ok_or_else(|| CellError::UnknownDevice {
+                kind: "arm",
+                name: name.to_string(),
+            })
     }
 
     pub fn is_busy(&self, arm: usize) -> bool {
@@ -208,7 +217,10 @@ impl Cell {
     }
 
     fn record(&mut self, kind: EventKind) {
-        let event = Event { time: self.time(), kind };
+        let event = Event {
+            time: self.time(),
+            kind,
+        };
         if let Some(trace) = &mut self.trace {
             // A failing trace file must not stop the cell; the events stay
             // available from `events`.
@@ -228,12 +240,21 @@ impl Cell {
         let outcome = self.arms[arm].controller.execute(text);
         if let Some(reason) = outcome.refusal {
             let code = self.arms[arm].controller.error();
-            self.record(EventKind::Refused { arm: name, command: text.to_string(), code, reason });
+            self.record(EventKind::Refused {
+                arm: name,
+                command: text.to_string(),
+                code,
+                reason,
+            });
             return Submission::Done(outcome.reply);
         }
         let work = match outcome.action {
             Action::None => {
-                self.record(EventKind::Finished { arm: name, command: text.to_string(), reply: outcome.reply.clone() });
+                self.record(EventKind::Finished {
+                    arm: name,
+                    command: text.to_string(),
+                    reply: outcome.reply.clone(),
+                });
                 return Submission::Done(outcome.reply);
             }
             Action::Move { trajectory, grip_after } => Work::Move { trajectory, grip_after },
@@ -242,8 +263,16 @@ impl Cell {
         };
         let ticket = self.next_ticket;
         self.next_ticket += 1;
-        self.arms[arm].activity = Some(Activity { ticket, command: text.to_string(), start: self.time(), work });
-        self.record(EventKind::Started { arm: name, command: text.to_string() });
+        self.arms[arm].activity = Some(Activity {
+            ticket,
+            command: text.to_string(),
+            start: self.time(),
+            work,
+        });
+        self.record(EventKind::Started {
+            arm: name,
+            command: text.to_string(),
+        });
         Submission::Pending(ticket)
     }
 
@@ -259,10 +288,15 @@ impl Cell {
 
     /// Stops what an arm is doing where it is; its waiting command replies "".
     pub fn stop(&mut self, arm: usize) {
-        let Some(activity) = self.arms.get_mut(arm).and_then(|a| a.activity.take()) else { return };
+        let Some(activity) = self.arms.get_mut(arm).and_then(|a| a.activity.take()) else {
+            return;
+        };
         self.replies.insert(activity.ticket, String::new());
         let name = self.arms[arm].name.clone();
-        self.record(EventKind::Stopped { arm: name, command: activity.command });
+        self.record(EventKind::Stopped {
+            arm: name,
+            command: activity.command,
+        });
     }
 
     /// Forgets a ticket's reply nobody will take.
@@ -276,21 +310,33 @@ impl Cell {
         let now = self.time();
         for index in 0..self.arms.len() {
             let arm = &mut self.arms[index];
-            if let Some(Activity { start, work: Work::Move { trajectory, .. }, .. }) = &arm.activity {
+            if let Some(Activity {
+                start,
+                work: Work::Move { trajectory, .. },
+                ..
+            }) = &arm.activity
+            {
                 let joints = trajectory.at(now - start);
                 arm.controller.set_joints(joints);
                 self.world.set_arm(index, &joints);
             }
         }
         for contact in self.world.step() {
-            self.record(EventKind::Collision { first: contact.first, second: contact.second, at: contact.at });
+            self.record(EventKind::Collision {
+                first: contact.first,
+                second: contact.second,
+                at: contact.at,
+            });
             for arm in contact.arms {
                 self.arms[arm].controller.set_error(HARDWARE_ERROR);
                 self.stop(arm);
             }
         }
         for index in 0..self.arms.len() {
-            let done = self.arms[index].activity.as_ref().is_some_and(|a| a.end() <= now + 1e-9);
+            let done = self.arms[index]
+                .activity
+                .as_ref()
+                .is_some_and(|a| a.end() <= now + 1e-9);
             if done {
                 self.finish(index);
             }
@@ -299,7 +345,9 @@ impl Cell {
     }
 
     fn finish(&mut self, arm: usize) {
-        let Some(activity) = self.arms[arm].activity.take() else { return };
+        let Some(activity) = self.arms[arm].activity.take() else {
+            return;
+        };
         let grip = match activity.work {
             Work::Move { grip_after, .. } => grip_after,
             Work::Grip(grip) => Some(grip),
@@ -310,7 +358,11 @@ impl Cell {
         }
         self.replies.insert(activity.ticket, String::new());
         let name = self.arms[arm].name.clone();
-        self.record(EventKind::Finished { arm: name, command: activity.command, reply: String::new() });
+        self.record(EventKind::Finished {
+            arm: name,
+            command: activity.command,
+            reply: String::new(),
+        });
     }
 
     fn set_gripper(&mut self, arm: usize, grip: Grip) {
@@ -368,14 +420,20 @@ impl Cell {
         self.readers
             .iter()
             .position(|r| r.name == name)
-            .ok_or_else(|| CellError::UnknownDevice { kind: "reader", name: name.to_string() })
+            .ok_or_else(|| CellError::UnknownDevice {
+                kind: "reader",
+                name: name.to_string(),
+            })
     }
 
     pub fn read_barcode(&mut self, reader: &str) -> Result<ReadResult, CellError> {
         let index = self.reader_index(reader)?;
         let label = self.world.label_in(&self.readers[index].field);
         let result = self.readers[index].read(label.as_deref());
-        self.record(EventKind::Read { reader: reader.to_string(), result: result.clone() });
+        self.record(EventKind::Read {
+            reader: reader.to_string(),
+            result: result.clone(),
+        });
         Ok(result)
     }
 
@@ -400,7 +458,9 @@ impl Cell {
             return Err(CellError::BadDevice(format!("device name {} is used twice", spec.name)));
         }
         self.world.add_workpiece(&spec);
-        self.record(EventKind::Added { workpiece: spec.name.clone() });
+        self.record(EventKind::Added {
+            workpiece: spec.name.clone(),
+        });
         self.description.workpieces.push(spec);
         Ok(())
     }
@@ -409,14 +469,18 @@ impl Cell {
         if self.world.set_conveyor_speed(name, speed) {
             Ok(())
         } else {
-            Err(CellError::UnknownDevice { kind: "conveyor", name: name.to_string() })
+            Err(CellError::UnknownDevice {
+                kind: "conveyor",
+                name: name.to_string(),
+            })
         }
     }
 
     pub fn conveyor_speed(&self, name: &str) -> Result<f64, CellError> {
-        self.world
-            .conveyor_speed(name)
-            .ok_or_else(|| CellError::UnknownDevice { kind: "conveyor", name: name.to_string() })
+        self.world.conveyor_speed(name).ok_or_else(|| CellError::UnknownDevice {
+            kind: "conveyor",
+            name: name.to_string(),
+        })
     }
 
     /// The cell from above and from the side, with tool paths and collisions.
@@ -465,7 +529,10 @@ mod tests {
         assert!((c.time() - 0.25).abs() < STEP + 1e-9, "{}", c.time());
         c.run_command(0, "TI 10");
         assert!((c.time() - 1.25).abs() < 2.0 * STEP + 1e-9);
-        assert_eq!(c.run_command(0, "WH"), c.controller(0).map(|k| controller::where_reply(&k.pose())).unwrap());
+        assert_eq!(
+            c.run_command(0, "WH"),
+            c.controller(0).map(|k| controller::where_reply(&k.pose())).unwrap()
+        );
     }
 
     #[test]
@@ -488,7 +555,10 @@ mod tests {
         }
         c.advance(1.0);
         let at = c.workpieces()[0].at;
-        assert!((at[0] - 250.0).abs() < 1.0 && (at[1] + 150.0).abs() < 1.0 && (at[2] - 15.0).abs() < 1.5, "{at:?}");
+        assert!(
+            (at[0] - 250.0).abs() < 1.0 && (at[1] + 150.0).abs() < 1.0 && (at[2] - 15.0).abs() < 1.5,
+            "{at:?}"
+        );
         assert!(kinds(&c).contains(&"gripped") && kinds(&c).contains(&"released"));
         assert_eq!(c.run_command(0, "ER"), "0");
     }
@@ -505,9 +575,16 @@ mod tests {
         while c.is_busy(0) || c.is_busy(1) {
             c.step();
         }
-        let collisions: Vec<_> = c.events().iter().filter(|e| matches!(e.kind, EventKind::Collision { .. })).collect();
+        let collisions: Vec<_> = c
+            .events()
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Collision { .. }))
+            .collect();
         assert!(!collisions.is_empty(), "{:?}", c.events());
-        assert!(collisions.iter().all(|e| e.time == collisions[0].time), "both arms stop at the first contact");
+        assert!(
+            collisions.iter().all(|e| e.time == collisions[0].time),
+            "both arms stop at the first contact"
+        );
         assert_eq!(c.run_command(0, "ER"), "1");
         assert_eq!(c.run_command(1, "ER"), "1");
         assert_eq!(c.run_command(0, "MJ 0,10,0,0,0"), "");
@@ -534,8 +611,12 @@ mod tests {
         let mut c = cell(TWO_ARMS);
         c.advance(0.5);
         assert_eq!(c.read_barcode("r1").unwrap(), ReadResult::Code("A1".into()));
-        c.set_reader_faults("r1", Faults::Script([reader::ScriptedRead::SystemError(1)].into())).unwrap();
-        assert!(matches!(c.read_barcode("r1").unwrap(), ReadResult::SystemError { code: 1, .. }));
+        c.set_reader_faults("r1", Faults::Script([reader::ScriptedRead::SystemError(1)].into()))
+            .unwrap();
+        assert!(matches!(
+            c.read_barcode("r1").unwrap(),
+            ReadResult::SystemError { code: 1, .. }
+        ));
         assert!(c.read_barcode("nothing").is_err());
     }
 
@@ -551,7 +632,10 @@ mod tests {
     #[test]
     fn trace_has_one_json_line_per_event() {
         let path = std::env::temp_dir().join(format!("proloop-trace-{}.jsonl", std::process::id()));
-        let options = CellOptions { seed: 0, trace: Some(path.clone()) };
+        let options = CellOptions {
+            seed: 0,
+            trace: Some(path.clone()),
+        };
         let mut c = Cell::open(Description::parse(TWO_ARMS).unwrap(), &options).unwrap();
         c.run_command(0, "MJ 10,0,0,0,0");
         c.run_command(0, "WH");

@@ -9,11 +9,17 @@
 use super::description::Bounds;
 use std::collections::VecDeque;
 
-pub const SYSTEM_ERRORS: [(u8, &str); 3] =
-    [(1, "reader does not answer (time-out)"), (2, "reader not ready"), (3, "transmission error (parity)")];
+pub const SYSTEM_ERRORS: [(u8, &str); 3] = [
+    (1, "reader does not answer (time-out)"),
+    (2, "reader not ready"),
+    (3, "transmission error (parity)"),
+];
 
-pub const READ_ERRORS: [(u8, &str); 3] =
-    [(1, "no label in the field of view"), (2, "label not decodable"), (3, "check digit wrong")];
+pub const READ_ERRORS: [(u8, &str); 3] = [
+    (1, "no label in the field of view"),
+    (2, "label not decodable"),
+    (3, "check digit wrong"),
+];
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ReadResult {
@@ -84,7 +90,10 @@ impl Faults {
                 if read_error + system_error > 1.0 {
                     return Err("the probabilities add up to more than 1".into());
                 }
-                Faults::Probability { read_error, system_error }
+                Faults::Probability {
+                    read_error,
+                    system_error,
+                }
             }
             Some("script") => {
                 let items = words.by_ref().map(scripted_read).collect::<Result<VecDeque<_>, _>>()?;
@@ -126,7 +135,12 @@ pub struct Reader {
 impl Reader {
     /// `seed` makes probabilistic faults repeatable.
     pub fn new(name: String, field: Bounds, seed: u64) -> Self {
-        Reader { name, field, faults: Faults::None, random: seed }
+        Reader {
+            name,
+            field,
+            faults: Faults::None,
+            random: seed,
+        }
     }
 
     pub fn set_faults(&mut self, faults: Faults) {
@@ -137,7 +151,10 @@ impl Reader {
     pub fn read(&mut self, label: Option<&str>) -> ReadResult {
         let normal = || match label {
             Some(code) => ReadResult::Code(code.to_string()),
-            None => ReadResult::ReadError { code: 1, message: READ_ERRORS[0].1.to_string() },
+            None => ReadResult::ReadError {
+                code: 1,
+                message: READ_ERRORS[0].1.to_string(),
+            },
         };
         match &mut self.faults {
             Faults::None => normal(),
@@ -146,18 +163,27 @@ impl Reader {
                 Some(ScriptedRead::ReadError(code)) => ReadResult::read_error(code).unwrap_or_else(normal),
                 Some(ScriptedRead::SystemError(code)) => ReadResult::system_error(code).unwrap_or_else(normal),
             },
-            Faults::Probability { read_error, system_error } => {
+            Faults::Probability {
+                read_error,
+                system_error,
+            } => {
                 let (read_error, system_error) = (*read_error, *system_error);
                 let draw = self.next_random();
                 let which = (self.next_random() * 3.0) as usize % 3;
                 if draw < system_error {
                     let (code, text) = SYSTEM_ERRORS[which];
-                    ReadResult::SystemError { code, message: text.to_string() }
+                    ReadResult::SystemError {
+                        code,
+                        message: text.to_string(),
+                    }
                 } else if draw < system_error + read_error {
                     // An empty field already fails with read error 1; an
                     // injected read error is about a label that is there.
                     let (code, text) = READ_ERRORS[1 + which % 2];
-                    ReadResult::ReadError { code, message: text.to_string() }
+                    ReadResult::ReadError {
+                        code,
+                        message: text.to_string(),
+                    }
                 } else {
                     normal()
                 }
@@ -210,7 +236,10 @@ mod tests {
         assert_eq!(Faults::parse("none"), Ok(Faults::None));
         assert_eq!(
             Faults::parse("probability 0.1 0.2"),
-            Ok(Faults::Probability { read_error: 0.1, system_error: 0.2 })
+            Ok(Faults::Probability {
+                read_error: 0.1,
+                system_error: 0.2
+            })
         );
         assert_eq!(
             Faults::parse("script normal read_error:2 system_error:3"),
@@ -220,7 +249,14 @@ mod tests {
                 ScriptedRead::SystemError(3)
             ])))
         );
-        for bad in ["", "probability 2 0", "probability 0.6 0.6", "script read_error:9", "script oops", "none more"] {
+        for bad in [
+            "",
+            "probability 2 0",
+            "probability 0.6 0.6",
+            "script read_error:9",
+            "script oops",
+            "none more",
+        ] {
             assert!(Faults::parse(bad).is_err(), "{bad:?}");
         }
     }
@@ -229,8 +265,13 @@ mod tests {
     fn probabilities_are_repeatable_and_roughly_kept() {
         let count = |seed| {
             let mut r = Reader::new("r".into(), Bounds::from_corners([0.0; 3], [1.0; 3]), seed);
-            r.set_faults(Faults::Probability { read_error: 0.2, system_error: 0.1 });
-            (0..2000).filter(|_| !matches!(r.read(Some("x")), ReadResult::Code(_))).count()
+            r.set_faults(Faults::Probability {
+                read_error: 0.2,
+                system_error: 0.1,
+            });
+            (0..2000)
+                .filter(|_| !matches!(r.read(Some("x")), ReadResult::Code(_)))
+                .count()
         };
         assert_eq!(count(3), count(3));
         let failures = count(3);

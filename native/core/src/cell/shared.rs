@@ -130,8 +130,18 @@ pub struct SharedCell {
 
 impl SharedCell {
     pub fn new(cell: Cell, mode: TimeMode) -> Self {
-        let pacing = Pacing { wall: Instant::now(), simulated: cell.time() };
-        SharedCell { state: Mutex::new(State { cell: Some(cell), pacing, drivers: HashMap::new() }), mode }
+        let pacing = Pacing {
+            wall: Instant::now(),
+            simulated: cell.time(),
+        };
+        SharedCell {
+            state: Mutex::new(State {
+                cell: Some(cell),
+                pacing,
+                drivers: HashMap::new(),
+            }),
+            mode,
+        }
     }
 
     fn lock(&self) -> MutexGuard<'_, State> {
@@ -152,7 +162,6 @@ impl SharedCell {
         let mut state = self.lock();
         state.cell.as_mut().map(f).ok_or(WaitError::Closed)
     }
-
 
     /// From now on `driver` holds fast time back whenever it is not waiting.
     pub fn attach(&self, driver: u64) -> Result<(), WaitError> {
@@ -201,7 +210,10 @@ impl SharedCell {
                 return Ok(());
             }
             if now - due > MAX_LAG {
-                *pacing = Pacing { wall: now, simulated: cell.time() };
+                *pacing = Pacing {
+                    wall: now,
+                    simulated: cell.time(),
+                };
             }
         }
         cell.step();
@@ -360,20 +372,41 @@ mod tests {
                     .collect()
             })
             .unwrap();
-        let at = |arm: &str| starts.iter().filter(|(_, a)| a == arm).map(|(t, _)| *t).collect::<Vec<_>>();
+        let at = |arm: &str| {
+            starts
+                .iter()
+                .filter(|(_, a)| a == arm)
+                .map(|(t, _)| *t)
+                .collect::<Vec<_>>()
+        };
         assert_eq!(at("arm1").len(), 3);
-        assert_eq!(at("arm1"), at("arm2"), "both arms start each turn at the same simulated time");
+        assert_eq!(
+            at("arm1"),
+            at("arm2"),
+            "both arms start each turn at the same simulated time"
+        );
     }
 
     fn event_names(mode: TimeMode) -> Vec<String> {
         let cell = shared(mode);
-        for (arm, command) in
-            [(0, "SP 9"), (0, "MJ 5,0,0,0,0"), (1, "MJ -5,0,0,0,0"), (0, "WH"), (1, "TI 1"), (1, "ER")]
-        {
+        for (arm, command) in [
+            (0, "SP 9"),
+            (0, "MJ 5,0,0,0,0"),
+            (1, "MJ -5,0,0,0,0"),
+            (0, "WH"),
+            (1, "TI 1"),
+            (1, "ER"),
+        ] {
             cell.command(0, arm, command, &mut || true).unwrap();
         }
         cell.wait(0, 0.05, &mut || true).unwrap();
-        cell.with(|c| c.events().iter().map(|e| format!("{:.2} {}", e.time, e.json_line())).collect()).unwrap()
+        cell.with(|c| {
+            c.events()
+                .iter()
+                .map(|e| format!("{:.2} {}", e.time, e.json_line()))
+                .collect()
+        })
+        .unwrap()
     }
 
     #[test]
@@ -402,7 +435,9 @@ mod tests {
             polls < 5
         });
         assert!(matches!(result, Err(WaitError::Interrupted)));
-        let stopped = cell.with(|c| c.events().iter().any(|e| matches!(e.kind, EventKind::Stopped { .. }))).unwrap();
+        let stopped = cell
+            .with(|c| c.events().iter().any(|e| matches!(e.kind, EventKind::Stopped { .. })))
+            .unwrap();
         assert!(stopped && !cell.with(|c| c.is_busy(0)).unwrap());
     }
 }

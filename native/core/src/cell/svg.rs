@@ -12,7 +12,10 @@ const MARGIN: f64 = 30.0;
 const REACH: f64 = 150.0;
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// Maps two cell axes onto a view square, the second axis pointing up.
@@ -28,7 +31,13 @@ impl View {
     fn new(extent: &Bounds, axes: [usize; 2], origin: [f64; 2]) -> View {
         let span = |i: usize| (extent.max[axes[i]] - extent.min[axes[i]]).max(1.0);
         let scale = VIEW_SIZE / span(0).max(span(1));
-        View { origin, low: [extent.min[axes[0]], extent.min[axes[1]]], scale, axes, height: span(1) * scale }
+        View {
+            origin,
+            low: [extent.min[axes[0]], extent.min[axes[1]]],
+            scale,
+            axes,
+            height: span(1) * scale,
+        }
     }
 
     fn point(&self, p: [f64; 3]) -> (f64, f64) {
@@ -56,7 +65,11 @@ impl View {
             let (x, y) = self.point(*p);
             let _ = write!(coordinates, "{x:.1},{y:.1} ");
         }
-        let _ = writeln!(out, r#"<polyline points="{}" fill="none" {style}/>"#, coordinates.trim_end());
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" {style}/>"#,
+            coordinates.trim_end()
+        );
     }
 
     fn cross(&self, out: &mut String, at: [f64; 3]) {
@@ -75,7 +88,10 @@ impl View {
 fn free_label_y(placed: &mut Vec<(f64, f64)>, x: f64, mut y: f64) -> f64 {
     const LINE: f64 = 14.0;
     const LABEL_WIDTH: f64 = 80.0;
-    while placed.iter().any(|(px, py)| (px - x).abs() < LABEL_WIDTH && (py - y).abs() < LINE) {
+    while placed
+        .iter()
+        .any(|(px, py)| (px - x).abs() < LABEL_WIDTH && (py - y).abs() < LINE)
+    {
         y -= LINE;
     }
     placed.push((x, y));
@@ -131,7 +147,10 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
     let extent = extent(description, paths);
     let views = [
         ("from above (x, y)", View::new(&extent, [0, 1], [MARGIN, MARGIN])),
-        ("from the side (x, z)", View::new(&extent, [0, 2], [2.0 * MARGIN + VIEW_SIZE, MARGIN])),
+        (
+            "from the side (x, z)",
+            View::new(&extent, [0, 2], [2.0 * MARGIN + VIEW_SIZE, MARGIN]),
+        ),
     ];
     let views_height = views.iter().map(|(_, view)| view.height).fold(0.0, f64::max);
     let width = 2.0 * VIEW_SIZE + 3.0 * MARGIN;
@@ -143,7 +162,12 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
     );
     let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
     for (title, view) in &views {
-        let _ = writeln!(out, r#"<text x="{:.0}" y="{:.0}">{title}</text>"#, view.origin[0], MARGIN - 10.0);
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.0}" y="{:.0}">{title}</text>"#,
+            view.origin[0],
+            MARGIN - 10.0
+        );
         let frame = Bounds::from_corners(extent.min, extent.max);
         view.rect(&mut out, &frame, r##"fill="none" stroke="#ccc""##);
         let mut labels = Vec::new();
@@ -169,7 +193,11 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
             view.polyline(&mut out, &outline, r##"stroke="#444" stroke-width="2""##);
         }
         for reader in &description.readers {
-            view.rect(&mut out, &reader.field, r##"fill="none" stroke="#d62728" stroke-dasharray="4 3""##);
+            view.rect(
+                &mut out,
+                &reader.field,
+                r##"fill="none" stroke="#d62728" stroke-dasharray="4 3""##,
+            );
         }
         for (index, arm) in description.arms.iter().enumerate() {
             let (x, y) = view.point(arm.base);
@@ -178,7 +206,11 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
         }
         for (index, (_, path)) in paths.iter().enumerate() {
             let colour = ARM_COLOURS[index % ARM_COLOURS.len()];
-            view.polyline(&mut out, path, &format!(r#"stroke="{colour}" stroke-width="1.2" opacity="0.8""#));
+            view.polyline(
+                &mut out,
+                path,
+                &format!(r#"stroke="{colour}" stroke-width="1.2" opacity="0.8""#),
+            );
         }
         for event in events {
             if let EventKind::Collision { at, .. } = &event.kind {
@@ -189,10 +221,17 @@ pub fn cell_views(description: &Description, paths: &[(&str, &[[f64; 3]])], even
     let mut y = MARGIN + views_height + 25.0;
     for (index, (name, _)) in paths.iter().enumerate() {
         let colour = ARM_COLOURS[index % ARM_COLOURS.len()];
-        let _ = writeln!(out, r#"<text x="{MARGIN:.0}" y="{y:.0}" fill="{colour}">{} tool path</text>"#, escape(name));
+        let _ = writeln!(
+            out,
+            r#"<text x="{MARGIN:.0}" y="{y:.0}" fill="{colour}">{} tool path</text>"#,
+            escape(name)
+        );
         y += 18.0;
     }
-    let collisions = events.iter().filter(|e| matches!(e.kind, EventKind::Collision { .. })).count();
+    let collisions = events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Collision { .. }))
+        .count();
     let _ = writeln!(
         out,
         r##"<text x="{:.0}" y="{:.0}" fill="#d62728">collisions: {collisions}</text>"##,
@@ -222,7 +261,12 @@ pub fn timeline(arms: &[&str], events: &[Event], end: f64) -> String {
     let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
     for (row, arm) in arms.iter().enumerate() {
         let y = MARGIN + ROW * row as f64;
-        let _ = writeln!(out, r#"<text x="10" y="{:.1}">{}</text>"#, y + ROW / 2.0 + 4.0, escape(arm));
+        let _ = writeln!(
+            out,
+            r#"<text x="10" y="{:.1}">{}</text>"#,
+            y + ROW / 2.0 + 4.0,
+            escape(arm)
+        );
         let mut open: Option<(f64, &str)> = None;
         for event in events {
             match &event.kind {
@@ -236,8 +280,11 @@ pub fn timeline(arms: &[&str], events: &[Event], end: f64) -> String {
                             "TI" => "#aaaaaa",
                             _ => "#1f77b4",
                         };
-                        let stroke =
-                            if stopped { r##"stroke="#d62728" stroke-width="2""## } else { r##"stroke="white""## };
+                        let stroke = if stopped {
+                            r##"stroke="#d62728" stroke-width="2""##
+                        } else {
+                            r##"stroke="white""##
+                        };
                         let _ = writeln!(
                             out,
                             r#"<rect x="{:.2}" y="{:.1}" width="{:.2}" height="{:.1}" fill="{fill}" {stroke}><title>{:.2}-{:.2} s: {}</title></rect>"#,
@@ -274,14 +321,20 @@ pub fn timeline(arms: &[&str], events: &[Event], end: f64) -> String {
         r##"<line x1="{LEFT}" y1="{bottom:.0}" x2="{:.0}" y2="{bottom:.0}" stroke="#333"/>"##,
         LEFT + PLOT
     );
-    let tick = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]
-        .into_iter()
-        .find(|t| end / t <= 12.0)
-        .unwrap_or(1000.0);
+    let tick = [
+        0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0,
+    ]
+    .into_iter()
+    .find(|t| end / t <= 12.0)
+    .unwrap_or(1000.0);
     let mut time = 0.0;
     while time <= end + 1e-9 {
-        let _ =
-            writeln!(out, r#"<text x="{:.1}" y="{:.0}" text-anchor="middle">{time:.1}</text>"#, x(time), bottom + 16.0);
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.1}" y="{:.0}" text-anchor="middle">{time:.1}</text>"#,
+            x(time),
+            bottom + 16.0
+        );
         time += tick;
     }
     let _ = writeln!(
@@ -306,7 +359,11 @@ mod tests {
         let path = [[0.0, 0.0, 300.0], [100.0, 50.0, 200.0]];
         let events = [Event {
             time: 1.0,
-            kind: EventKind::Collision { first: "a1/hand".into(), second: "t".into(), at: [100.0, 50.0, 200.0] },
+            kind: EventKind::Collision {
+                first: "a1/hand".into(),
+                second: "t".into(),
+                at: [100.0, 50.0, 200.0],
+            },
         }];
         let svg = cell_views(&description, &[("a1", &path)], &events);
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
@@ -329,13 +386,25 @@ mod tests {
     fn timeline_has_a_bar_per_timed_command() {
         let started = |time, command: &str| Event {
             time,
-            kind: EventKind::Started { arm: "a1".into(), command: command.into() },
+            kind: EventKind::Started {
+                arm: "a1".into(),
+                command: command.into(),
+            },
         };
         let finished = |time, command: &str| Event {
             time,
-            kind: EventKind::Finished { arm: "a1".into(), command: command.into(), reply: String::new() },
+            kind: EventKind::Finished {
+                arm: "a1".into(),
+                command: command.into(),
+                reply: String::new(),
+            },
         };
-        let events = [started(0.0, "MP 1,2,3"), finished(1.0, "MP 1,2,3"), started(1.0, "GC"), finished(1.3, "GC")];
+        let events = [
+            started(0.0, "MP 1,2,3"),
+            finished(1.0, "MP 1,2,3"),
+            started(1.0, "GC"),
+            finished(1.3, "GC"),
+        ];
         let svg = timeline(&["a1", "a2"], &events, 2.0);
         assert_eq!(svg.matches("<title>").count(), 2);
         assert!(svg.contains("#2ca02c"));

@@ -24,7 +24,11 @@ pub fn speed_factor(level: u8) -> f64 {
 }
 
 fn segment_time(from: &[f64; 5], to: &[f64; 5], speeds: &[f64; 5], factor: f64) -> f64 {
-    from.iter().zip(to).zip(speeds).map(|((a, b), speed)| (b - a).abs() / (speed * factor)).fold(0.0, f64::max)
+    from.iter()
+        .zip(to)
+        .zip(speeds)
+        .map(|((a, b), speed)| (b - a).abs() / (speed * factor))
+        .fold(0.0, f64::max)
 }
 
 impl Trajectory {
@@ -32,7 +36,9 @@ impl Trajectory {
     /// (scaled by `factor`) sets the duration.
     pub fn joint_move(from: [f64; 5], to: [f64; 5], speeds: &[f64; 5], factor: f64) -> Trajectory {
         let duration = segment_time(&from, &to, speeds, factor);
-        Trajectory { waypoints: vec![(0.0, from), (duration, to)] }
+        Trajectory {
+            waypoints: vec![(0.0, from), (duration, to)],
+        }
     }
 
     /// The tool centre point moves on the straight line from the current pose
@@ -151,10 +157,15 @@ mod tests {
         let direction = [target.x - start.x, target.y - start.y, target.z - start.z];
         let length = (direction.iter().map(|d| d * d).sum::<f64>()).sqrt();
         for step in 0..=100 {
-            let pose = forward(&geometry, &Joints(trajectory.at(trajectory.duration() * f64::from(step) / 100.0)));
+            let pose = forward(
+                &geometry,
+                &Joints(trajectory.at(trajectory.duration() * f64::from(step) / 100.0)),
+            );
             let offset = [pose.x - start.x, pose.y - start.y, pose.z - start.z];
             let along = offset.iter().zip(&direction).map(|(o, d)| o * d).sum::<f64>() / length;
-            let off_line = (offset.iter().map(|o| o * o).sum::<f64>() - along * along).max(0.0).sqrt();
+            let off_line = (offset.iter().map(|o| o * o).sum::<f64>() - along * along)
+                .max(0.0)
+                .sqrt();
             assert!(off_line < 1.0, "step {step}: {off_line} mm off the line");
         }
     }

@@ -49,7 +49,10 @@ impl Owner {
     fn decode(data: u128) -> Owner {
         let arm = ((data >> 32) & 0xFFFF) as usize;
         let link = ((data >> 48) & 0xFF) as usize;
-        Owner { label: (data & 0xFFFF_FFFF) as usize, arm_link: (arm > 0).then(|| (arm - 1, link)) }
+        Owner {
+            label: (data & 0xFFFF_FFFF) as usize,
+            arm_link: (arm > 0).then(|| (arm - 1, link)),
+        }
     }
 }
 
@@ -66,9 +69,16 @@ impl PhysicsHooks for CollisionFilter {
             return false;
         }
         match (owner(context.collider1), owner(context.collider2)) {
-            (Some(Owner { arm_link: Some((arm1, link1)), .. }), Some(Owner { arm_link: Some((arm2, link2)), .. })) => {
-                arm1 != arm2 || link1.abs_diff(link2) > 1
-            }
+            (
+                Some(Owner {
+                    arm_link: Some((arm1, link1)),
+                    ..
+                }),
+                Some(Owner {
+                    arm_link: Some((arm2, link2)),
+                    ..
+                }),
+            ) => arm1 != arm2 || link1.abs_diff(link2) > 1,
             _ => true,
         }
     }
@@ -155,7 +165,9 @@ fn in_metres(pose: Pose) -> Pose {
 fn shape_collider(shape: &LinkShape) -> (ColliderBuilder, Pose) {
     let m = METRE_PER_MM;
     match *shape {
-        LinkShape::Cuboid { half_extents: [x, y, z] } => (ColliderBuilder::cuboid(x * m, y * m, z * m), Pose::IDENTITY),
+        LinkShape::Cuboid {
+            half_extents: [x, y, z],
+        } => (ColliderBuilder::cuboid(x * m, y * m, z * m), Pose::IDENTITY),
         LinkShape::Capsule { half_length, radius } => {
             (ColliderBuilder::capsule_z(half_length * m, radius * m), Pose::IDENTITY)
         }
@@ -182,7 +194,10 @@ impl World {
             touching: HashSet::new(),
         };
         let floor = world.label("floor".to_string(), None);
-        world.add_fixed_box(floor, &Bounds::from_corners([-FLOOR, -FLOOR, -100.0], [FLOOR, FLOOR, 0.0]));
+        world.add_fixed_box(
+            floor,
+            &Bounds::from_corners([-FLOOR, -FLOOR, -100.0], [FLOOR, FLOOR, 0.0]),
+        );
         for fixture in &description.fixtures {
             match fixture.kind {
                 FixtureKind::Table | FixtureKind::Magazine => world.add_block(&fixture.name, &fixture.bounds),
@@ -214,10 +229,15 @@ impl World {
         let centre = metres(bounds.centre());
         let [hx, hy, hz] = bounds.half_extents().map(|h| h as f32 * METRE_PER_MM);
         let collider = ColliderBuilder::cuboid(hx, hy, hz)
-            .collision_groups(InteractionGroups::new(EQUIPMENT, ARM | WORKPIECE, InteractionTestMode::And))
+            .collision_groups(InteractionGroups::new(
+                EQUIPMENT,
+                ARM | WORKPIECE,
+                InteractionTestMode::And,
+            ))
             .user_data(Owner { label, arm_link: None }.encode())
             .friction(0.8);
-        self.physics.insert(RigidBodyBuilder::fixed().translation(centre), collider);
+        self.physics
+            .insert(RigidBodyBuilder::fixed().translation(centre), collider);
     }
 
     fn add_block(&mut self, name: &str, bounds: &Bounds) {
@@ -252,8 +272,11 @@ impl World {
         let heading = Quat::from_rotation_z(dy.atan2(dx) as f32);
         let groups = InteractionGroups::new(EQUIPMENT, ARM | WORKPIECE, InteractionTestMode::And);
         let mm = |v: f64| v as f32 * METRE_PER_MM;
-        let centre =
-            [(spec.from[0] + spec.to[0]) / 2.0, (spec.from[1] + spec.to[1]) / 2.0, spec.height - BELT_THICKNESS / 2.0];
+        let centre = [
+            (spec.from[0] + spec.to[0]) / 2.0,
+            (spec.from[1] + spec.to[1]) / 2.0,
+            spec.height - BELT_THICKNESS / 2.0,
+        ];
         // The belt moves workpieces by setting their velocity each step;
         // friction against the (fixed) slab would only brake them.
         let belt = ColliderBuilder::cuboid(mm(length / 2.0), mm(spec.width / 2.0), mm(BELT_THICKNESS / 2.0))
@@ -261,7 +284,10 @@ impl World {
             .user_data(Owner { label, arm_link: None }.encode())
             .friction(0.0)
             .friction_combine_rule(CoefficientCombineRule::Min);
-        self.physics.insert(RigidBodyBuilder::fixed().pose(Pose::from_parts(metres(centre), heading)), belt);
+        self.physics.insert(
+            RigidBodyBuilder::fixed().pose(Pose::from_parts(metres(centre), heading)),
+            belt,
+        );
         let stopper_centre = [
             spec.to[0] + direction[0] * BIN_WALL / 2.0,
             spec.to[1] + direction[1] * BIN_WALL / 2.0,
@@ -274,7 +300,10 @@ impl World {
         )
         .collision_groups(groups)
         .user_data(Owner { label, arm_link: None }.encode());
-        self.physics.insert(RigidBodyBuilder::fixed().pose(Pose::from_parts(metres(stopper_centre), heading)), stopper);
+        self.physics.insert(
+            RigidBodyBuilder::fixed().pose(Pose::from_parts(metres(stopper_centre), heading)),
+            stopper,
+        );
         self.conveyors.push(Conveyor {
             name: spec.name.clone(),
             origin: spec.from,
@@ -293,8 +322,11 @@ impl World {
         let mut colliders = Vec::new();
         for (index, (link, pose)) in model.links.iter().zip(&poses).enumerate() {
             let label = self.label(format!("{name}/{}", link.name), Some(arm));
-            let body =
-                if index == 0 { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::kinematic_position_based() };
+            let body = if index == 0 {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::kinematic_position_based()
+            };
             let handle = self.physics.insert_body(body.pose(in_metres(*pose)));
             for (origin, shape) in &link.shapes {
                 let (collider, alignment) = shape_collider(shape);
@@ -304,12 +336,24 @@ impl World {
                     .collision_groups(InteractionGroups::new(ARM, ARM | EQUIPMENT, InteractionTestMode::And))
                     .active_collision_types(ActiveCollisionTypes::all())
                     .active_hooks(ActiveHooks::FILTER_INTERSECTION_PAIR)
-                    .user_data(Owner { label, arm_link: Some((arm, index)) }.encode());
+                    .user_data(
+                        Owner {
+                            label,
+                            arm_link: Some((arm, index)),
+                        }
+                        .encode(),
+                    );
                 colliders.push(self.physics.insert_collider(collider, Some(handle)));
             }
             links.push(handle);
         }
-        self.arms.push(ArmBodies { model, base, links, colliders, tool });
+        self.arms.push(ArmBodies {
+            model,
+            base,
+            links,
+            colliders,
+            tool,
+        });
     }
 
     /// Adds a workpiece; its index.
@@ -320,10 +364,16 @@ impl World {
         let collider = ColliderBuilder::cuboid(hx, hy, hz)
             .mass(spec.mass as f32)
             .friction(0.8)
-            .collision_groups(InteractionGroups::new(WORKPIECE, EQUIPMENT | WORKPIECE, InteractionTestMode::And))
+            .collision_groups(InteractionGroups::new(
+                WORKPIECE,
+                EQUIPMENT | WORKPIECE,
+                InteractionTestMode::And,
+            ))
             .user_data(Owner { label, arm_link: None }.encode());
         // Workpieces only slide and fall: upright boxes keep gripping simple.
-        let body = RigidBodyBuilder::dynamic().translation(metres(spec.at)).lock_rotations();
+        let body = RigidBodyBuilder::dynamic()
+            .translation(metres(spec.at))
+            .lock_rotations();
         let (body, _) = self.physics.insert(body, collider);
         self.workpieces.push(Workpiece {
             name: spec.name.clone(),
@@ -359,7 +409,11 @@ impl World {
     /// The tool centre point of an arm in cell coordinates (mm).
     pub fn tool_point(&self, arm: usize) -> [f64; 3] {
         self.arms.get(arm).map_or([0.0; 3], |a| {
-            [a.tool.translation.x as f64, a.tool.translation.y as f64, a.tool.translation.z as f64]
+            [
+                a.tool.translation.x as f64,
+                a.tool.translation.y as f64,
+                a.tool.translation.z as f64,
+            ]
         })
     }
 
@@ -390,7 +444,10 @@ impl World {
 
     /// Opens an arm's gripper: what it held falls from where it is.
     pub fn release(&mut self, arm: usize) -> Option<usize> {
-        let index = self.workpieces.iter().position(|w| matches!(w.carried, Some((carrier, _)) if carrier == arm))?;
+        let index = self
+            .workpieces
+            .iter()
+            .position(|w| matches!(w.carried, Some((carrier, _)) if carrier == arm))?;
         let workpiece = &mut self.workpieces[index];
         workpiece.carried = None;
         let body = self.physics.bodies.get_mut(workpiece.body)?;
@@ -407,7 +464,11 @@ impl World {
             .map(|w| WorkpieceState {
                 name: w.name.clone(),
                 barcode: w.barcode.clone(),
-                at: self.physics.bodies.get(w.body).map_or([0.0; 3], |b| millimetres(b.translation())),
+                at: self
+                    .physics
+                    .bodies
+                    .get(w.body)
+                    .map_or([0.0; 3], |b| millimetres(b.translation())),
                 carried_by: w.carried.map(|(arm, _)| arm),
             })
             .collect()
@@ -419,7 +480,10 @@ impl World {
 
     /// The barcode of the free workpiece whose centre lies in `field`.
     pub fn label_in(&self, field: &Bounds) -> Option<String> {
-        self.workpieces().into_iter().find(|w| w.carried_by.is_none() && field.contains(w.at)).map(|w| w.barcode)
+        self.workpieces()
+            .into_iter()
+            .find(|w| w.carried_by.is_none() && field.contains(w.at))
+            .map(|w| w.barcode)
     }
 
     pub fn set_conveyor_speed(&mut self, name: &str, speed: f64) -> bool {
@@ -442,7 +506,9 @@ impl World {
         let mut lying = Vec::new();
         for (conveyor_index, conveyor) in self.conveyors.iter().enumerate() {
             for (index, workpiece) in self.workpieces.iter().enumerate() {
-                let Some(body) = self.physics.bodies.get(workpiece.body) else { continue };
+                let Some(body) = self.physics.bodies.get(workpiece.body) else {
+                    continue;
+                };
                 if workpiece.carried.is_some() {
                     continue;
                 }
@@ -471,7 +537,11 @@ impl World {
             let velocity = [conveyor.direction[0] * speed, conveyor.direction[1] * speed];
             if let Some(body) = self.physics.bodies.get_mut(self.workpieces[index].body) {
                 let vertical = body.linvel().z;
-                let wanted = Vec3::new(velocity[0] as f32 * METRE_PER_MM, velocity[1] as f32 * METRE_PER_MM, vertical);
+                let wanted = Vec3::new(
+                    velocity[0] as f32 * METRE_PER_MM,
+                    velocity[1] as f32 * METRE_PER_MM,
+                    vertical,
+                );
                 if (body.linvel() - wanted).length() > 1e-6 {
                     body.set_linvel(wanted, true);
                 }
@@ -510,7 +580,12 @@ impl World {
         arms.dedup();
         let points: Vec<[f64; 3]> = arms.iter().map(|arm| self.tool_point(*arm)).collect();
         let at = [0, 1, 2].map(|axis| points.iter().map(|p| p[axis]).sum::<f64>() / points.len().max(1) as f64);
-        Contact { first: first.name.clone(), second: second.name.clone(), arms, at }
+        Contact {
+            first: first.name.clone(),
+            second: second.name.clone(),
+            arms,
+            at,
+        }
     }
 }
 
@@ -534,9 +609,15 @@ mod tests {
 
     #[test]
     fn owner_survives_user_data() {
-        let owner = Owner { label: 77, arm_link: Some((3, 5)) };
+        let owner = Owner {
+            label: 77,
+            arm_link: Some((3, 5)),
+        };
         assert_eq!(Owner::decode(owner.encode()), owner);
-        let plain = Owner { label: 9, arm_link: None };
+        let plain = Owner {
+            label: 9,
+            arm_link: None,
+        };
         assert_eq!(Owner::decode(plain.encode()), plain);
     }
 
@@ -583,7 +664,9 @@ mod tests {
         let contacts = w.step();
         assert!(!contacts.is_empty());
         assert!(
-            contacts.iter().all(|c| c.first == "t" && c.second.starts_with("a1/") && c.arms == vec![0]),
+            contacts
+                .iter()
+                .all(|c| c.first == "t" && c.second.starts_with("a1/") && c.arms == vec![0]),
             "{contacts:?}"
         );
     }

@@ -24,7 +24,10 @@ pub struct Solutions {
 
 impl Solutions {
     fn empty() -> Self {
-        Solutions { count: 0, items: [Joints([0.0; 5]); 4] }
+        Solutions {
+            count: 0,
+            items: [Joints([0.0; 5]); 4],
+        }
     }
 
     fn push(&mut self, joints: Joints) {
@@ -60,7 +63,13 @@ pub fn backward(geometry: &Geometry, pose: &Pose) -> Solutions {
     // cosine) and the hand rolls half a turn (see `forward`).
     let facings = [
         (azimuth, radial, pose.pitch, cos_pitch, pose.roll),
-        (azimuth + 180.0, -radial, 180.0 - pose.pitch, -cos_pitch, pose.roll - 180.0),
+        (
+            azimuth + 180.0,
+            -radial,
+            180.0 - pose.pitch,
+            -cos_pitch,
+            pose.roll - 180.0,
+        ),
     ];
     for (waist, reach, plane_pitch, cos_plane_pitch, roll) in facings {
         let waist = normalize_degrees(waist);
@@ -70,7 +79,13 @@ pub fn backward(geometry: &Geometry, pose: &Pose) -> Solutions {
         if !geometry.limits[0].contains(waist) || !geometry.limits[4].contains(roll) {
             continue;
         }
-        let target = PlaneTarget { reach, height: pose.z, pitch: plane_pitch, sin_pitch, cos_pitch: cos_plane_pitch };
+        let target = PlaneTarget {
+            reach,
+            height: pose.z,
+            pitch: plane_pitch,
+            sin_pitch,
+            cos_pitch: cos_plane_pitch,
+        };
         solve_plane(geometry, &target, |shoulder, elbow, wrist_pitch| {
             let candidate = Joints([waist, shoulder, elbow, wrist_pitch, roll]);
             if !solutions.as_slice().contains(&candidate) {
@@ -100,8 +115,8 @@ fn solve_plane(geometry: &Geometry, target: &PlaneTarget, mut found: impl FnMut(
     let wrist_reach = target.reach - hand * target.cos_pitch;
     let wrist_height = target.height - geometry.shoulder_height - hand * target.sin_pitch;
     let (upper, fore) = (geometry.upper_arm, geometry.forearm);
-    let cos_elbow = (wrist_reach * wrist_reach + wrist_height * wrist_height - upper * upper - fore * fore)
-        / (2.0 * upper * fore);
+    let cos_elbow =
+        (wrist_reach * wrist_reach + wrist_height * wrist_height - upper * upper - fore * fore) / (2.0 * upper * fore);
     if !cos_elbow.is_finite() || cos_elbow.abs() > 1.0 + COSINE_SLACK {
         return;
     }
@@ -214,7 +229,11 @@ mod tests {
                 let gap = pose_gap(&forward(&geometry, solution), &pose);
                 assert!(gap < 1e-6, "solution {solution:?} misses {pose:?} by {gap}");
             }
-            let nearest = solutions.as_slice().iter().map(|s| joints_gap(s, &joints)).fold(f64::MAX, f64::min);
+            let nearest = solutions
+                .as_slice()
+                .iter()
+                .map(|s| joints_gap(s, &joints))
+                .fold(f64::MAX, f64::min);
             assert!(nearest < 1e-6, "{joints:?} not among {solutions:?}");
             checked += 1;
         }

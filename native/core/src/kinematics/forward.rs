@@ -14,9 +14,7 @@ pub fn forward(geometry: &Geometry, joints: &Joints) -> Pose {
     let forearm_angle = shoulder + elbow;
     let tool_angle = forearm_angle + pitch;
     let hand = geometry.hand_length();
-    let reach = geometry.upper_arm * shoulder.cos()
-        + geometry.forearm * forearm_angle.cos()
-        + hand * tool_angle.cos();
+    let reach = geometry.upper_arm * shoulder.cos() + geometry.forearm * forearm_angle.cos() + hand * tool_angle.cos();
     let height = geometry.shoulder_height
         + geometry.upper_arm * shoulder.sin()
         + geometry.forearm * forearm_angle.sin()

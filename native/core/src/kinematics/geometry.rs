@@ -73,7 +73,11 @@ pub enum GeometryError {
     BadLength { name: &'static str, value: f64 },
     /// A joint range whose lower bound exceeds its upper bound or that is not
     /// inside −360°..360°.
-    BadRange { joint: &'static str, lower: f64, upper: f64 },
+    BadRange {
+        joint: &'static str,
+        lower: f64,
+        upper: f64,
+    },
 }
 
 impl fmt::Display for GeometryError {
@@ -121,7 +125,11 @@ impl Geometry {
                 && range.lower <= range.upper
                 && range.upper <= 360.0;
             if !ok {
-                return Err(GeometryError::BadRange { joint, lower: range.lower, upper: range.upper });
+                return Err(GeometryError::BadRange {
+                    joint,
+                    lower: range.lower,
+                    upper: range.upper,
+                });
             }
         }
         Ok(())
@@ -134,7 +142,10 @@ impl Geometry {
 
     /// True if every joint angle lies inside its range.
     pub fn within_limits(&self, joints: &[f64; 5]) -> bool {
-        self.limits.iter().zip(joints).all(|(range, angle)| range.contains(*angle))
+        self.limits
+            .iter()
+            .zip(joints)
+            .all(|(range, angle)| range.contains(*angle))
     }
 }
 
@@ -149,10 +160,16 @@ mod tests {
 
     #[test]
     fn negative_length_is_refused() {
-        let geometry = Geometry { forearm: -1.0, ..Geometry::default() };
+        let geometry = Geometry {
+            forearm: -1.0,
+            ..Geometry::default()
+        };
         assert_eq!(
             geometry.validate(),
-            Err(GeometryError::BadLength { name: "forearm", value: -1.0 })
+            Err(GeometryError::BadLength {
+                name: "forearm",
+                value: -1.0
+            })
         );
     }
 
@@ -160,12 +177,18 @@ mod tests {
     fn inverted_range_is_refused() {
         let mut geometry = Geometry::default();
         geometry.limits[2] = JointRange::new(10.0, -10.0);
-        assert!(matches!(geometry.validate(), Err(GeometryError::BadRange { joint: "elbow", .. })));
+        assert!(matches!(
+            geometry.validate(),
+            Err(GeometryError::BadRange { joint: "elbow", .. })
+        ));
     }
 
     #[test]
     fn nan_tool_length_is_refused() {
-        let geometry = Geometry { tool_length: f64::NAN, ..Geometry::default() };
+        let geometry = Geometry {
+            tool_length: f64::NAN,
+            ..Geometry::default()
+        };
         assert!(geometry.validate().is_err());
     }
 
