@@ -192,6 +192,20 @@ test(where_and_position, [Pose-Point == pose(160.0, 0.0, 371.0, -90.0, 0.0)-poin
     Xr is round(X*10)/10.0, Yr is round(Y*10)/10.0 + 0.0, Zr is round(Z*10)/10.0,
     Point = point(Xr, Yr, Zr).
 
+%   A joint-interpolated move from one side of arm1 to the other swings
+%   the tool round through the buffer zone, which the straight line
+%   between the two points misses.
+test(joint_move_path_follows_the_arc) :-
+    with_cell(Cell, [rv_m1-tc_arm-1],
+              ( tc_arm :: [speed(9), move(point(0, 300, 200)),
+                           motion_path(point(0, -300, 200), move(pose(0, -300, 200, -90, 0)), Path)],
+                cell_regions(Cell, Regions),
+                memberchk(region(buffer_zone, box(X1, Y1, Z1, X2, Y2, Z2)), Regions),
+                assertion(( member(point(X, Y, Z), Path),
+                            X >= X1, X =< X2, Y >= Y1, Y =< Y2, Z >= Z1, Z =< Z2 )),
+                tc_arm :: motion_path(point(0, -300, 200), move_straight_by(0, -600, 0), Line),
+                assertion(length(Line, 2)) )).
+
 test(speed, [Speed == 7]) :-
     with_cell(Cell, [rv_m1-tc_arm-1],
               ( tc_arm :: [speed(7), get_val(speed, Speed)],

@@ -9,12 +9,12 @@
 :- use_module(library(option)).
 :- use_module(library(pairs)).
 :- use_module(library(proloop/postprocessor)).
-:- use_module(library(proloop/kinematics), [rvm1_backward_all/2]).
+:- use_module(library(proloop/kinematics), [rvm1_backward_all/2, rvm1_forward/2]).
 :- use_module(library(proloop/robot_time), [motion_time/4]).
 :- use_module(library(proloop/deadline), [default_timeout/1, deadline/2, remaining/2]).
 :- use_module(library(proloop/cell), [cell_description/2, cell_regions/2,
                                       cell_places/2, cell_to_arm/4,
-                                      cell_attach/1, cell_detach/1,
+                                      cell_attach/1, cell_detach/1, cell_arm_state/3,
                                       cell_time/2, cell_wait/2]).
 
 /** <module> Robot classes
@@ -74,9 +74,9 @@ collision, 2 a command the controller could not execute).
 Points in the cell frame are reached with the tool pointing down, pitch
 and roll given by the variables `pitch` (-90) and `roll` (0).
 
-**Critical regions.**  A motion whose straight path from the tool point
-to the target meets a region of the cell description (cell_regions/2)
-first enters the critical section of that name (declared on first use
+**Critical regions.**  A motion whose path from the tool point to the
+target meets a region of the cell description (cell_regions/2) first
+enters the critical section of that name (declared on first use
 with the region's box).  The robot holds it while its tool point stays
 in the region and leaves it after the first motion that ends outside;
 `section_waits` counts the sections it found held by another robot and
@@ -84,9 +84,13 @@ waited for.  Sections are entered in the standard order of their names,
 first come, first served; a transfer enters the regions where it picks
 and where it puts down before it starts and holds them to its end.  An arm stopped by an error keeps the sections of the regions
 it stopped in, so that no other robot runs into it.
-The path of a joint-interpolated motion is not straight: the regions of a
-cell must be drawn with room for that.  A motion to a register defined
-other than by define/2 has no known target and enters nothing.  Set the
+The path of a straight-line motion is the line to the target; that of a
+joint-interpolated motion to a pose, a point or the nest is sampled from
+the joints turning evenly, as the controller turns them (a register's
+joints are not known, so a motion to a register is taken as straight).
+Regions should still leave room for the arm's links around the tool.
+A motion to a register defined other than by define/2 has no known
+target and enters nothing.  Set the
 variable `critical_sections` to `off` to move without them.  Sections
 belong to the thread that entered them, so a robot that holds one must
 be moved on by that thread.
@@ -444,10 +448,10 @@ method(through_regions(Target, Instruction)) :-
     (   ( Use == off ; Target == unknown )
     ->  self :: command(Instruction)
     ;   arm_of(self, Cell, _),
-        self :: position(Start),
+        self :: motion_path(Target, Instruction, Path),
         cell_sections(Cell, Regions),
         findall(Name, ( member(region(Name, Box), Regions),
-                        path_meets_box(Start, Target, Box) ),
+                        polyline_meets_box(Path, Box) ),
                 Needed),
         get_val(sections, Held),
         subtract(Needed, Held, Entering),
@@ -457,6 +461,29 @@ method(through_regions(Target, Instruction)) :-
               ( self :: [position(Stopped), keep_sections(Regions, Holding, Stopped)],
                 throw(Error) )),
         self :: keep_sections(Regions, Holding, Target)
+    ).
+
+%   motion_path(+Target, +Instruction, -Path): the points the tool passes
+%   on its way to the cell point Target, as a polyline in cell
+%   coordinates.  A joint-interpolated motion to a pose or the nest turns
+%   all joints evenly, as the controller does, so its path is sampled
+%   from the joint path; other motions go straight.
+method(motion_path(Target, Instruction, Path)) :-
+    arm_of(self, Cell, Arm),
+    self :: position(Start),
+    (   joint_motion_end(Instruction, End),
+        cell_arm_state(Cell, Arm, State),
+        memberchk(joints(A1, A2, A3, A4, A5), State),
+        end_joints(End, joints(A1, A2, A3, A4, A5), Joints1)
+    ->  Samples = 16,
+        findall(Point,
+                ( between(0, Samples, K),
+                  S is K / Samples,
+                  interpolate_joints(joints(A1, A2, A3, A4, A5), Joints1, S, Joints),
+                  rvm1_forward(Joints, pose(X, Y, Z, _, _)),
+                  arm_to_cell(Cell, Arm, point(X, Y, Z), Point) ),
+                Path)
+    ;   Path = [Start, Target]
     ).
 
 %   enter_sections(+Sections) enters Sections in the standard order of
@@ -599,6 +626,29 @@ inside(point(X, Y, Z), box(X1, Y1, Z1, X2, Y2, Z2)) :-
 between_bounds(V, A, B) :-
     V >= min(A, B),
     V =< max(A, B).
+
+joint_motion_end(move(pose(X, Y, Z, P, R)), pose(X, Y, Z, P, R)).
+joint_motion_end(nest, joints(0, 90, -90, -90, 0)).
+
+end_joints(joints(J1, J2, J3, J4, J5), _, joints(J1, J2, J3, J4, J5)).
+end_joints(pose(X, Y, Z, P, R), From, Joints) :-
+    rvm1_backward_all(pose(X, Y, Z, P, R), Solutions),
+    Solutions \== [],
+    map_list_to_pairs(joint_distance(From), Solutions, Keyed),
+    keysort(Keyed, [_-Joints|_]).
+
+interpolate_joints(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), S,
+                   joints(C1, C2, C3, C4, C5)) :-
+    C1 is A1 + S*(B1 - A1),
+    C2 is A2 + S*(B2 - A2),
+    C3 is A3 + S*(B3 - A3),
+    C4 is A4 + S*(B4 - A4),
+    C5 is A5 + S*(B5 - A5).
+
+polyline_meets_box(Path, Box) :-
+    append(_, [A, B|_], Path),
+    path_meets_box(A, B, Box),
+    !.
 
 %   path_meets_box(+From, +To, +Box): the segment From-To has a point in
 %   Box (the slab method: the parameter intervals in which the segment
