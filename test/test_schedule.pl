@@ -202,12 +202,18 @@ test(best_first_matches_brute_force, forall(between(13, 20, Seed))) :-
     assertion(Status == optimal),
     assertion(Length == Best).
 
-test(robot_exact, forall(member(P-Opt, [2-1242, 3-843, 5-569]))) :-
+test(robot_exact, forall(member(P-Opt, [2-1242, 3-843, 4-658, 5-569, 8-569]))) :-
     stg('robot.stg', Problem),
     schedule(Problem, P, S, [algorithm(exact), time_limit(60)]),
     valid_schedule(Problem, P, S),
     S = schedule(Length, _, optimal, _),
     Length == Opt.
+
+%   At P=4 the root bound is 657 and the optimum 658: deadline
+%   propagation refutes 657 before the search starts.
+test(deadline_propagation_closes_robot_4, [Lower-Status == 658-optimal]) :-
+    stg('robot.stg', Problem),
+    schedule(Problem, 4, schedule(_, Lower, Status, _), [algorithm(best_first), time_limit(60)]).
 
 test(stg_exact, forall(member(Graph-P, ['50/rand0000.stg'-2, '50/rand0002.stg'-2,
                                         '50/rand0030.stg'-4]))) :-

@@ -65,6 +65,16 @@ and a state is dropped when the work that must be done by some time to
 meet the incumbent exceeds the processors' capacity.  The root bound
 (schedule_lower_bound/3) adds the head-load bounds and the
 Fernandez–Bussell bound, iterated to a fixpoint.
+
+When the list schedules leave a gap, deadline propagation raises the
+root bound before either search starts: for a length L every task gets
+the window from its head to L minus the chain after it, and the windows
+narrow by the precedences and by energetic reasoning (a task cannot put
+more work into an interval than the other tasks leave room for) until
+one is too short or an interval overflows, which refutes L.
+The last unit of gap is what a search is worst at: refuting it means
+exhausting the tree, while propagation refutes it in a fraction of a
+second (robot.stg on 4 processors).
 */
 
 %!  schedule(+Problem, +Processors, -Schedule, +Options) is det.
@@ -149,9 +159,10 @@ run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     ),
     perturbed_list_schedules(list_schedule, Context, Bound, Stop, Incumbent),
     Incumbent = incumbent(Length0, _),
-    (   Length0 =< Bound
-    ->  Lower = Bound
-    ;   search(Search, Context, Bound, Deadline, Incumbent, Lower)
+    deadline_bound(Context, Bound, Length0, Deadline, Bound1),
+    (   Length0 =< Bound1
+    ->  Lower = Bound1
+    ;   search(Search, Context, Bound1, Deadline, Incumbent, Lower)
     ),
     Incumbent = incumbent(Length, Starts).
 
@@ -975,13 +986,20 @@ worst_excess(Tasks, P, L, A, E0, E) :-
 
 forced_ramp(L, A, t(H, D, Q), Events0, Events) :-
     LS is L - Q - D,
-    S is max(A, LS),
-    C is min(H + D - max(A, H), LS + D - S),
+    forced_part(A, H, D, LS, S, C),
     (   C > 0
     ->  E is S + C,
         Events = [S-1, E-(-1)|Events0]
     ;   Events = Events0
     ).
+
+%   forced_part(+A, +H, +D, +LS, -S, -C): a task of time D that starts
+%   between H and LS works min(B - S, C) inside [A, B] for B >= S,
+%   wherever it starts; nothing when C =< 0.
+
+forced_part(A, H, D, LS, S, C) :-
+    S is max(A, LS),
+    C is min(H + D - max(A, H), LS + D - S).
 
 sweep([], _, _, _, _, _, E, E).
 sweep([X-Delta|Events], A, P, X0, Work0, Slope0, E0, E) :-
@@ -989,6 +1007,210 @@ sweep([X-Delta|Events], A, P, X0, Work0, Slope0, E0, E) :-
     E1 is max(E0, Work - P * (X - A)),
     Slope is Slope0 + Delta,
     sweep(Events, A, P, X, Work, Slope, E1, E).
+
+
+                 /*******************************
+                 *     DEADLINE PROPAGATION     *
+                 *******************************/
+
+%   deadline_bound(+Context, +Bound0, +Length, +Deadline, -Bound) raises
+%   the root bound while deadline propagation refutes a schedule of the
+%   bound's length, up to the incumbent's Length.  A refutation costs
+%   more than a node can afford, but at the root it closes the last
+%   units of gap, which the search could refute only by exhausting a
+%   tree exponential in the number of tasks.  When the time limit
+%   passes the bound reached so far stands.
+
+deadline_bound(Context, Bound0, Length, Deadline, Bound) :-
+    (   Bound0 < Length,
+        deadline_refuted(Context, Bound0, Deadline)
+    ->  Bound1 is Bound0 + 1,
+        deadline_bound(Context, Bound1, Length, Deadline, Bound)
+    ;   Bound = Bound0
+    ).
+
+%   deadline_refuted(+Context, +L, +Deadline) is semidet: no schedule
+%   ends by L.  Every task must run inside its window [Release, Due],
+%   at first from its head to L minus the chain after it.  Propagation
+%   alternates between the precedences and energetic reasoning until the
+%   windows no longer narrow; it refutes L when a window becomes shorter
+%   than its task or an interval must hold more work than the processors
+%   can do in it.  It fails, refuting nothing, once Deadline has passed.
+
+deadline_refuted(Context, L, Deadline) :-
+    Context = ctx(P, N, Times, Succs, _, After, _, _, _, Graph),
+    Graph = graph(_, _, _, Preds, _, Heads, _, _),
+    duplicate_term(Heads, Release),
+    functor(Due, due, N),
+    forall(between(1, N, I),
+           ( arg(I, After, Q),
+             F is L - Q,
+             nb_setarg(I, Due, F) )),
+    findall(D-I, ( between(1, N, I), arg(I, Times, D), D > 0 ), Working0),
+    sort(1, @>=, Working0, Working),
+    windows_refuted(w(P, N, Times, Preds, Succs, Release, Due, Working),
+                    Deadline).
+
+windows_refuted(Windows, Deadline) :-
+    precedence_windows(Windows),
+    (   empty_window(Windows)
+    ->  true
+    ;   energetic_pass(Windows, Outcome),
+        (   Outcome == overload
+        ->  true
+        ;   Outcome == narrowed,
+            before(Deadline),
+            windows_refuted(Windows, Deadline)
+        )
+    ).
+
+before(inf) :-
+    !.
+before(Deadline) :-
+    get_time(Now),
+    Now < Deadline.
+
+%   A task is released when its predecessors can have finished and due
+%   when its successors must start.  The task numbers are a topological
+%   order, so one sweep each way reaches the fixpoint.
+
+precedence_windows(w(_, N, Times, Preds, Succs, Release, Due, _)) :-
+    forall(between(1, N, I),
+           ( arg(I, Preds, Ps),
+             arg(I, Release, R0),
+             foldl(release_after(Release, Times), Ps, R0, R),
+             nb_setarg(I, Release, R) )),
+    forall(between(1, N, J),
+           ( I is N + 1 - J,
+             arg(I, Succs, Ss),
+             arg(I, Due, F0),
+             foldl(due_before(Due, Times), Ss, F0, F),
+             nb_setarg(I, Due, F) )).
+
+release_after(Release, Times, Pred, R0, R) :-
+    arg(Pred, Release, RP),
+    arg(Pred, Times, D),
+    R is max(R0, RP + D).
+
+due_before(Due, Times, Succ, F0, F) :-
+    arg(Succ, Due, FS),
+    arg(Succ, Times, D),
+    F is min(F0, FS - D).
+
+empty_window(w(_, N, Times, _, _, Release, Due, _)) :-
+    between(1, N, I),
+    arg(I, Release, R),
+    arg(I, Times, D),
+    arg(I, Due, F),
+    R + D > F,
+    !.
+
+%   energetic_pass(+Windows, -Outcome) checks the intervals [A, B] from
+%   the start or latest start of a window to the end or earliest end of
+%   one.  For a fixed A the work forced into [A, B] is a sum of ramps in
+%   B, so one sweep over the ends finds it for every B.  Outcome is
+%   `overload` when an interval must hold more work than P*(B-A), else
+%   `narrowed` when a window shrank and `stable` when none did.
+
+energetic_pass(Windows, Outcome) :-
+    Windows = w(_, _, _, _, _, Release, Due, Working),
+    findall(A-B,
+            ( member(D-I, Working),
+              arg(I, Release, R),
+              arg(I, Due, F),
+              ( A = R, B = F ; A is F - D, B is R + D ) ),
+            Pairs),
+    pairs_keys_values(Pairs, As0, Bs0),
+    sort(As0, As),
+    sort(Bs0, Bs),
+    interval_starts(As, Bs, Windows, stable, Outcome).
+
+%   The starts come in ascending order, so the ends not after one start
+%   are not after the next either and are dropped for good.
+
+interval_starts([], _, _, Outcome, Outcome).
+interval_starts([A|As], Bs0, Windows, Outcome0, Outcome) :-
+    Windows = w(_, _, _, _, _, Release, Due, Working),
+    foldl(window_ramp(Release, Due, A), Working, [], Ramps0),
+    msort(Ramps0, Ramps),
+    ends_after(Bs0, A, Bs),
+    interval_ends(Bs, Ramps, A, A, 0, 0, Windows, Outcome0, Outcome1),
+    (   Outcome1 == overload
+    ->  Outcome = overload
+    ;   interval_starts(As, Bs, Windows, Outcome1, Outcome)
+    ).
+
+ends_after([B|Bs0], A, Bs) :-
+    B =< A,
+    !,
+    ends_after(Bs0, A, Bs).
+ends_after(Bs, _, Bs).
+
+window_ramp(Release, Due, A, D-I, Ramps0, Ramps) :-
+    arg(I, Release, R),
+    arg(I, Due, F),
+    LS is F - D,
+    forced_part(A, R, D, LS, S, C),
+    (   C > 0
+    ->  E is S + C,
+        Ramps = [S-1, E-(-1)|Ramps0]
+    ;   Ramps = Ramps0
+    ).
+
+interval_ends([], _, _, _, _, _, _, Outcome, Outcome).
+interval_ends([B|Bs], Ramps0, A, X0, Work0, Slope0, Windows, Outcome0, Outcome) :-
+    ramps_until(Ramps0, B, X0, Work0, Slope0, Ramps, X, Work1, Slope),
+    Windows = w(P, _, _, _, _, Release, Due, Working),
+    Slack is P * (B - A) - (Work1 + Slope * (B - X)),
+    (   Slack < 0
+    ->  Outcome = overload
+    ;   narrow_windows(Working, A, B, Slack, Release, Due, Outcome0, Outcome1),
+        interval_ends(Bs, Ramps, A, X, Work1, Slope, Windows, Outcome1, Outcome)
+    ).
+
+ramps_until([X-Delta|Ramps0], B, X0, Work0, Slope0, Ramps, X1, Work1, Slope1) :-
+    X =< B,
+    !,
+    Work is Work0 + Slope0 * (X - X0),
+    Slope is Slope0 + Delta,
+    ramps_until(Ramps0, B, X, Work, Slope, Ramps, X1, Work1, Slope1).
+ramps_until(Ramps, _, X, Work, Slope, Ramps, X, Work, Slope).
+
+%   A task can put at most Slack plus its own forced work into [A, B].
+%   If it would put more there when started as early as it may, it
+%   starts late enough to overlap [A, B] by no more; likewise, if it
+%   would put more there when started as late as it may, it ends early
+%   enough.  A task no longer than Slack fits wherever it runs, and the
+%   tasks come longest first.
+
+narrow_windows([], _, _, _, _, _, Outcome, Outcome).
+narrow_windows([D-I|Working], A, B, Slack, Release, Due, Outcome0, Outcome) :-
+    (   D =< Slack
+    ->  Outcome = Outcome0
+    ;   narrow_window(I, D, A, B, Slack, Release, Due, Outcome0, Outcome1),
+        narrow_windows(Working, A, B, Slack, Release, Due, Outcome1, Outcome)
+    ).
+
+narrow_window(I, D, A, B, Slack, Release, Due, Outcome0, Outcome) :-
+    arg(I, Release, R),
+    arg(I, Due, F),
+    LS is F - D,
+    forced_part(A, R, D, LS, S, C),
+    Room is Slack + max(0, min(B - S, C)),
+    (   min(B, R + D) - max(A, R) > Room,
+        B - Room > R
+    ->  R1 is B - Room,
+        nb_setarg(I, Release, R1),
+        Outcome1 = narrowed
+    ;   Outcome1 = Outcome0
+    ),
+    (   min(B, F) - max(A, LS) > Room,
+        A + Room < F
+    ->  F1 is A + Room,
+        nb_setarg(I, Due, F1),
+        Outcome = narrowed
+    ;   Outcome = Outcome1
+    ).
 
 
                  /*******************************
