@@ -273,6 +273,17 @@ test(exclusive_under_par_i, [true(N == 400)]) :-
     par_counted :: count(N),
     par_counted :: destroy.
 
+test(lock_destroyed_with_its_object) :-
+    fresh_worker(locked),
+    locked :: increment,
+    assertion(mutex_property('proloop exclusive locked', status(_))),
+    locked :: destroy,
+    assertion(\+ catch(mutex_property('proloop exclusive locked', _), _, fail)),
+    fresh_worker(locked),
+    locked :: [increment, count(N)],
+    assertion(N == 1),
+    locked :: destroy.
+
 test(variables_always_readable) :-
     fresh_worker(readable),
     thread_create(forall(between(1, 2000, I), readable :: set_val(count, I)), W),

@@ -26,6 +26,7 @@
 :- use_module(mailbox).
 :- use_module(workers).
 :- use_module(deadline).
+:- use_module(locks, [with_object_lock/2]).
 
 /** <module> PROLoop message passing
 
@@ -236,8 +237,7 @@ callable_message(Receiver, Message) :-
 :- meta_predicate exclusive(+, 0).
 
 exclusive(Self, Goal) :-
-    atom_concat('proloop exclusive ', Self, Mutex),
-    with_mutex(Mutex, Goal).
+    with_object_lock(Self, Goal).
 
 
                  /*******************************

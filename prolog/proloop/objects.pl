@@ -19,6 +19,7 @@
 :- use_module(names).
 :- use_module(dispatch).
 :- use_module(mailbox, [close_mailbox/1]).
+:- use_module(locks, [destroy_object_lock/1]).
 
 :- op(600, xfy, ::).
 
@@ -196,6 +197,7 @@ destroy_instance(Name) :-
 
 tear_down_instance(Name) :-
     close_mailbox(Name),
+    destroy_object_lock(Name),
     unbind_receiver(Name),
     retractall(ivar(Name, _, _)),
     retractall(port(Name, _)).

@@ -1,0 +1,39 @@
+/*  The lock of each object, for exclusive/1 in method bodies.
+*/
+
+:- module(proloop_locks,
+          [ with_object_lock/2,         % +Instance, :Goal
+            destroy_object_lock/1       % +Instance
+          ]).
+
+/** <module> Object locks
+
+Each object has a reentrant lock, a mutex named after it, that the
+exclusive parts of its methods run under (exclusive/1, see
+library(proloop/messages)).  The mutex comes into being the first time
+it is used and is destroyed with its object, so that a program that
+creates and destroys many objects does not keep a mutex for each.
+*/
+
+:- meta_predicate with_object_lock(+, 0).
+
+%!  with_object_lock(+Instance, :Goal) is semidet.
+%
+%   Runs Goal once holding the lock of Instance.
+
+with_object_lock(Instance, Goal) :-
+    lock_name(Instance, Mutex),
+    with_mutex(Mutex, Goal).
+
+%!  destroy_object_lock(+Instance) is det.
+%
+%   Destroys the lock of Instance if it has one.  A thread holding it
+%   keeps it until it lets go; the lock is gone then, and a new object of
+%   the same name gets a new one.
+
+destroy_object_lock(Instance) :-
+    lock_name(Instance, Mutex),
+    catch(mutex_destroy(Mutex), error(existence_error(mutex, _), _), true).
+
+lock_name(Instance, Mutex) :-
+    atom_concat('proloop exclusive ', Instance, Mutex).
