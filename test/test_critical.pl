@@ -140,6 +140,40 @@ test(holder_died_passes_on) :-
     with_critical_section(orphan, holds(orphan, Me)),
     assertion(holds(orphan, none)).
 
+%   A thread waiting behind a holder that ends without leaving gets the
+%   section when the holder ends, not only when somebody asks again.
+test(waiter_served_when_holder_ends) :-
+    critical_section(orphan2, []),
+    message_queue_create(Go),
+    thread_create(( enter(orphan2), thread_get_message(Go, go) ), Holder),
+    wait_until_held(orphan2),
+    thread_self(Me),
+    thread_create(( enter(orphan2, 10), leave(orphan2), thread_send_message(Me, served) ),
+                  Waiter),
+    wait_until_waiting(orphan2),
+    thread_send_message(Go, go),
+    thread_join(Holder, true),
+    assertion(thread_get_message(Me, served, [timeout(5)])),
+    thread_join(Waiter, true),
+    message_queue_destroy(Go),
+    assertion(holds(orphan2, none)).
+
+wait_until_held(Section) :-
+    between(1, 2000, _),
+    (   critical_queue(Section, Holder, _), Holder \== none
+    ->  !
+    ;   sleep(0.001),
+        fail
+    ).
+
+wait_until_waiting(Section) :-
+    between(1, 2000, _),
+    (   critical_queue(Section, _, [_|_])
+    ->  !
+    ;   sleep(0.001),
+        fail
+    ).
+
 :- end_tests(critical_basics).
 
 :- begin_tests(critical_concurrency).

@@ -23,7 +23,8 @@ space.  Each section keeps a first-come, first-served list of requests
 straight to the oldest request, so no later request can overtake.
 
 The holder of a section is a thread; a thread may enter a section it holds
-again (the entries nest and must be left as often).  with_critical_section/2
+again (the entries nest and must be left as often).  A thread that ends
+holding sections releases them as it ends.  with_critical_section/2
 acquires several sections in one global order (the standard order of their
 names), which makes programs that only use it free of deadlock, and releases
 them however its goal ends: success, failure, exception or cancellation of
@@ -138,8 +139,24 @@ known_section(Name) :-
 
 acquire(Name, Timeout) :-
     thread_self(Me),
+    release_at_exit,
     with_mutex(proloop_critical, request(Name, Me, Outcome)),
     acquired(Outcome, Name, Me, Timeout).
+
+%   A thread that ends holding sections releases them as it ends, so
+%   that the threads waiting for them get them at once.  The hook is set
+%   before the first request, so that no grant can come before it.
+
+release_at_exit :-
+    (   nb_current('$proloop_critical_exit', true)
+    ->  true
+    ;   thread_at_exit(with_mutex(proloop_critical, release_all)),
+        nb_setval('$proloop_critical_exit', true)
+    ).
+
+release_all :-
+    thread_self(Me),
+    forall(retract(holder_(Name, Me, _)), hand_over(Name)).
 
 acquired(entered, _, _, _).
 acquired(wait(Seq, Queue), Name, Me, Timeout) :-
