@@ -137,11 +137,21 @@ known_section(Name) :-
 
 %   acquire(+Name, +Timeout) is semidet: fails if Timeout ran out.
 
+%   The request is made in the setup, where no signal can interrupt, and
+%   settled in the cleanup: a thread cancelled at any point leaves no
+%   request behind and loses no grant.
+
 acquire(Name, Timeout) :-
     thread_self(Me),
     release_at_exit,
-    with_mutex(proloop_critical, request(Name, Me, Outcome)),
-    acquired(Outcome, Name, Me, Timeout).
+    deadline(Timeout, Deadline),
+    deadline_wait_options(Deadline, Options),
+    setup_call_catcher_cleanup(
+        with_mutex(proloop_critical, request(Name, Me, Outcome)),
+        await_outcome(Outcome, Options),
+        Catcher,
+        settle_outcome(Outcome, Catcher, Name, Me)),
+    holder_(Name, Me, _).
 
 %   A thread that ends holding sections releases them as it ends, so
 %   that the threads waiting for them get them at once.  The hook is set
@@ -158,10 +168,10 @@ release_all :-
     thread_self(Me),
     forall(retract(holder_(Name, Me, _)), hand_over(Name)).
 
-acquired(entered, _, _, _).
-acquired(wait(Seq, Queue), Name, Me, Timeout) :-
-    await_grant(Name, Me, Seq, Queue, Timeout).
-acquired(deadlock(Cycle), _, _, _) :-
+await_outcome(entered, _).
+await_outcome(wait(_, Queue), Options) :-
+    ignore(thread_get_message(Queue, granted, Options)).
+await_outcome(deadlock(Cycle), _) :-
     throw(proloop_deadlock(Cycle)).
 
 request(Name, Me, Outcome) :-
@@ -209,22 +219,14 @@ wait_cycle(Thread, Me, Path, Cycle) :-
         wait_cycle(Holder, Me, Path1, Cycle)
     ).
 
-%   await_grant(+Name, +Me, +Seq, +Queue, +Timeout) is semidet.
-%
-%   Waits for the grant of request Seq.  Whatever ends the wait, the
-%   cleanup settles the request under the lock: a request still queued is
-%   withdrawn; a grant that arrived while the waiter was being cancelled is
-%   passed on, so that a section is never lost.
+%   Whatever ended the wait, a request still queued is withdrawn, and a
+%   grant that arrived while the waiter was being cancelled is passed on,
+%   so that a section is never lost.
 
-await_grant(Name, Me, Seq, Queue, Timeout) :-
-    deadline(Timeout, Deadline),
-    deadline_wait_options(Deadline, Options),
-    setup_call_catcher_cleanup(
-        true,
-        ignore(thread_get_message(Queue, granted, Options)),
-        Catcher,
-        with_mutex(proloop_critical, settle_request(Catcher, Name, Me, Seq, Queue))),
-    holder_(Name, Me, _).
+settle_outcome(wait(Seq, Queue), Catcher, Name, Me) :-
+    !,
+    with_mutex(proloop_critical, settle_request(Catcher, Name, Me, Seq, Queue)).
+settle_outcome(_, _, _, _).
 
 settle_request(Catcher, Name, Me, Seq, Queue) :-
     message_queue_destroy(Queue),
