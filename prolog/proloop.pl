@@ -17,6 +17,7 @@
             current_critical_section/2, % ?Name, ?Options
             enter/1,                    % +Name
             enter/2,                    % +Name, +Timeout
+            enter/3,                    % +Name, +Timeout, :Options
             leave/1,                    % +Name
             with_critical_section/2,    % +Sections, :Goal
             with_critical_section/3,    % +Sections, :Goal, +Options

@@ -3,6 +3,7 @@
 */
 :- module(test_classes, []).
 :- use_module(library(plunit)).
+:- use_module(lib/section_waits).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(proloop)).
@@ -116,6 +117,37 @@ test(table_reuses_a_freed_spot, [Again == First]) :-
 test(workpiece_drop_point_on_top, [Point == point(10, 20, 146)]) :-
     with_objects([workpiece-tc_w1-none],
                  tc_w1 :: [located(point(10, 20, 115)), drop_point(Point)]).
+
+test(workpiece_drop_point_taken, [throws(error(resource_error(workpiece_top), _))]) :-
+    with_objects([workpiece-tc_w1-none, workpiece-tc_w2-none],
+                 tc_w1 :: [located(point(10, 20, 115)), put(tc_w2), drop_point(_)]).
+
+test(table_spot_between_spots_is_taken, [Point == point(150, 300, 116)]) :-
+    with_cell(Cell, [(table)-tc_table-none, workpiece-tc_w1-none],
+              ( tc_table :: from_cell(Cell, table),
+                tc_w1 :: located(point(175, 250, 115)),
+                tc_table :: [put(tc_w1), drop_point(Point0)],
+                Point0 = point(X, Y, Z),
+                XI is round(X), YI is round(Y), ZI is round(Z),
+                Point = point(XI, YI, ZI) )).
+
+test(sections_left_when_a_later_one_times_out) :-
+    critical_section(tc_za, []),
+    critical_section(tc_zb, []),
+    message_queue_create(Go),
+    thread_create(( enter(tc_zb), thread_get_message(Go, go), leave(tc_zb) ), Holder),
+    wait_until_held(tc_zb),
+    current_prolog_flag(proloop_timeout, Timeout),
+    with_objects([rv_m1-tc_arm-none],
+                 setup_call_cleanup(set_prolog_flag(proloop_timeout, 0.3),
+                                    catch(tc_arm :: enter_sections([tc_za, tc_zb]), E, true),
+                                    set_prolog_flag(proloop_timeout, Timeout))),
+    thread_send_message(Go, go),
+    thread_join(Holder, true),
+    message_queue_destroy(Go),
+    assertion(E == time_limit_exceeded),
+    critical_queue(tc_za, Free, _),
+    assertion(Free == none).
 
 test(workpiece_drop_point_unknown,
      [throws(error(existence_error(workpiece_location, tc_w1), _))]) :-
@@ -322,7 +354,7 @@ test(region_waits_for_other_arm) :-
                 thread_create(tc_arm2 :: [speed(9), move(point(350, 0, 250)),
                                           move(point(450, 150, 250))],
                               Other, []),
-                wait_for_request(buffer_zone),
+                wait_until_waiters(buffer_zone, 1),
                 critical_queue(buffer_zone, Holder, Waiting),
                 assertion(Holder == Me),
                 assertion(Waiting == [Other]),
@@ -355,13 +387,3 @@ test(messages) :-
     assertion(sub_string(T3, _, _, _, "does not know where")).
 
 :- end_tests(rv_m1).
-
-%   wait_for_request(+Section) waits up to two seconds for a request to
-%   queue up for Section.
-wait_for_request(Section) :-
-    between(1, 2000, _),
-    (   critical_queue(Section, _, [_|_])
-    ->  !
-    ;   sleep(0.001),
-        fail
-    ).

@@ -1,5 +1,6 @@
 :- module(test_critical, []).
 :- use_module(library(plunit)).
+:- use_module(lib/section_waits).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(proloop/critical)).
@@ -150,7 +151,7 @@ test(waiter_served_when_holder_ends) :-
     thread_self(Me),
     thread_create(( enter(orphan2, 10), leave(orphan2), thread_send_message(Me, served) ),
                   Waiter),
-    wait_until_waiting(orphan2),
+    wait_until_waiters(orphan2, 1),
     thread_send_message(Go, go),
     thread_join(Holder, true),
     assertion(thread_get_message(Me, served, [timeout(5)])),
@@ -158,21 +159,44 @@ test(waiter_served_when_holder_ends) :-
     message_queue_destroy(Go),
     assertion(holds(orphan2, none)).
 
-wait_until_held(Section) :-
-    between(1, 2000, _),
-    (   critical_queue(Section, Holder, _), Holder \== none
-    ->  !
-    ;   sleep(0.001),
-        fail
-    ).
+%   A request that checks while it waits keeps its place: a later plain
+%   request does not overtake it.
+test(checking_waiter_keeps_its_place, [Order == [checking, later]]) :-
+    critical_section(watched, []),
+    message_queue_create(Go),
+    message_queue_create(Served),
+    thread_create(( enter(watched), thread_get_message(Go, go), leave(watched) ), Holder),
+    wait_until_held(watched),
+    thread_create(( enter(watched, 10, [check(true), every(0.05)]),
+                    thread_send_message(Served, checking), leave(watched) ), B),
+    wait_until_waiters(watched, 1),
+    sleep(0.2),
+    thread_create(( enter(watched, 10), thread_send_message(Served, later), leave(watched) ), C),
+    wait_until_waiters(watched, 2),
+    thread_send_message(Go, go),
+    maplist(thread_join, [Holder, B, C]),
+    thread_get_message(Served, First, [timeout(0)]),
+    thread_get_message(Served, Second, [timeout(0)]),
+    Order = [First, Second],
+    message_queue_destroy(Go),
+    message_queue_destroy(Served).
 
-wait_until_waiting(Section) :-
-    between(1, 2000, _),
-    (   critical_queue(Section, _, [_|_])
-    ->  !
-    ;   sleep(0.001),
-        fail
-    ).
+test(check_ends_the_wait, [E-Free == stop-none]) :-
+    critical_section(watched2, []),
+    message_queue_create(Go),
+    thread_create(( enter(watched2), thread_get_message(Go, go), leave(watched2) ), Holder),
+    wait_until_held(watched2),
+    catch(enter(watched2, 10, [check(throw(stop)), every(0.05)]), E, true),
+    critical_queue(watched2, _, Waiting),
+    assertion(Waiting == []),
+    thread_send_message(Go, go),
+    thread_join(Holder, true),
+    message_queue_destroy(Go),
+    critical_queue(watched2, Free, _).
+
+test(bad_enter_option, [throws(error(domain_error(enter_option, soon), _))]) :-
+    critical_section(watched3, []),
+    enter(watched3, 1, [soon]).
 
 :- end_tests(critical_basics).
 

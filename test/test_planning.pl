@@ -284,6 +284,13 @@ test(jobs_waiting_for_each_other, [throws(time_limit_exceeded)]) :-
                            tp_planner :: execute(Plan, _),
                            set_prolog_flag(proloop_timeout, Timeout))).
 
+test(failing_job_stops_the_run,
+     [throws(error(failed_task(x, holding(tp_nothing)), tp_robot1))]) :-
+    Plan = plan(problem([task(x, 1), task(y, 1)], [prec(x, y)]), schedule(2, 2, feasible, []),
+                [ tp_robot1-[job(x, holding(tp_nothing), [])],
+                  tp_robot2-[job(y, holding(_), [x])] ]),
+    with_planning_cell(_, tp_planner :: execute(Plan, _)).
+
 test(bad_plan, [throws(error(type_error(plan, nothing), _))]) :-
     with_planning_cell(_, tp_planner :: execute(nothing, _)).
 

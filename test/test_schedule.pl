@@ -270,6 +270,9 @@ test(no_resources_used, [S1 == S2]) :-
     schedule(Problem, 2, S1, [resources([a-[], b-[]])]),
     schedule(Problem, 2, S2, []).
 
+test(unbound_task, [throws(error(instantiation_error, _))]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [resources([_-[r]])]).
+
 test(unknown_task, [throws(error(existence_error(task, zz), _))]) :-
     schedule(problem([task(a, 1)], []), 1, _, [resources([zz-[r]])]).
 

@@ -3,6 +3,7 @@
             current_critical_section/2, % ?Name, ?Options
             enter/1,                    % +Name
             enter/2,                    % +Name, +Timeout
+            enter/3,                    % +Name, +Timeout, :Options
             leave/1,                    % +Name
             with_critical_section/2,    % +Sections, :Goal
             with_critical_section/3,    % +Sections, :Goal, +Options
@@ -38,6 +39,7 @@ the timeout of the forms without one.
 */
 
 :- meta_predicate
+    enter(+, +, :),
     with_critical_section(+, 0),
     with_critical_section(+, 0, +).
 
@@ -121,12 +123,46 @@ enter(Name) :-
 %   @error time_limit_exceeded if Timeout runs out first
 
 enter(Name, Timeout) :-
+    enter(Name, Timeout, []).
+
+%!  enter(+Name, +Timeout, :Options) is det.
+%
+%   As enter/2.  Option check(Goal) calls Goal every 0.2 s (or every
+%   every(Seconds)) while the request waits, keeping its place in the
+%   queue; when Goal raises an exception, the request is withdrawn and
+%   the exception raised.  A robot waiting for a section so notices
+%   that the work it waits for has been called off.
+%
+%   @error domain_error(enter_option, O) for an unknown option
+
+enter(Name, Timeout, Module:Options) :-
     must_be(atom, Name),
     must_be_timeout(Timeout),
+    must_be(list, Options),
+    maplist(check_enter_option, Options),
     known_section(Name),
-    (   acquire(Name, Timeout)
+    (   option(check(Check), Options)
+    ->  option(every(Every), Options, 0.2),
+        Watch = watch(Module:Check, Every)
+    ;   Watch = none
+    ),
+    (   acquire(Name, Timeout, Watch)
     ->  true
     ;   throw(time_limit_exceeded)
+    ).
+
+check_enter_option(Option) :-
+    (   var(Option)
+    ->  instantiation_error(Option)
+    ;   Option = check(Goal)
+    ->  must_be(callable, Goal)
+    ;   Option = every(Seconds)
+    ->  must_be(number, Seconds),
+        (   Seconds > 0
+        ->  true
+        ;   domain_error(positive_interval, Seconds)
+        )
+    ;   domain_error(enter_option, Option)
     ).
 
 known_section(Name) :-
@@ -142,13 +178,15 @@ known_section(Name) :-
 %   request behind and loses no grant.
 
 acquire(Name, Timeout) :-
+    acquire(Name, Timeout, none).
+
+acquire(Name, Timeout, Watch) :-
     thread_self(Me),
     release_at_exit,
     deadline(Timeout, Deadline),
-    deadline_wait_options(Deadline, Options),
     setup_call_catcher_cleanup(
         with_mutex(proloop_critical, request(Name, Me, Outcome)),
-        await_outcome(Outcome, Options),
+        once(await_outcome(Outcome, Deadline, Watch)),
         Catcher,
         settle_outcome(Outcome, Catcher, Name, Me)),
     holder_(Name, Me, _).
@@ -168,11 +206,35 @@ release_all :-
     thread_self(Me),
     forall(retract(holder_(Name, Me, _)), hand_over(Name)).
 
-await_outcome(entered, _).
-await_outcome(wait(_, Queue), Options) :-
-    ignore(thread_get_message(Queue, granted, Options)).
-await_outcome(deadlock(Cycle), _) :-
+%   The wait must be deterministic: the cleanup that settles the request
+%   runs only once the wait has no choice left.
+
+await_outcome(entered, _, _).
+await_outcome(wait(_, Queue), Deadline, Watch) :-
+    (   Watch = watch(Check, Every)
+    ->  await_watching(Queue, Deadline, Check, Every)
+    ;   deadline_wait_options(Deadline, Options),
+        ignore(thread_get_message(Queue, granted, Options))
+    ).
+await_outcome(deadlock(Cycle), _, _) :-
     throw(proloop_deadlock(Cycle)).
+
+%   Waits in slices of Every seconds, calling Check between them, until
+%   the grant arrives or Deadline passes.
+await_watching(Queue, Deadline, Check, Every) :-
+    remaining(Deadline, Left),
+    (   Left == infinite
+    ->  Slice = Every
+    ;   Slice is min(Every, Left)
+    ),
+    (   thread_get_message(Queue, granted, [timeout(Slice)])
+    ->  true
+    ;   Left \== infinite,
+        Left =< Slice
+    ->  true
+    ;   ignore(Check),
+        await_watching(Queue, Deadline, Check, Every)
+    ).
 
 request(Name, Me, Outcome) :-
     (   retract(holder_(Name, Me, Depth))

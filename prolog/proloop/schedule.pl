@@ -247,7 +247,8 @@ resource_masks(Graph, Uses, Masks) :-
 
 must_be_use(Graph, Use) :-
     (   Use = Task-Resources
-    ->  must_be(list(atom), Resources),
+    ->  must_be(ground, Task),
+        must_be(list(atom), Resources),
         (   graph_task(Graph, _, Task, _)
         ->  true
         ;   existence_error(task, Task)

@@ -140,14 +140,19 @@ method(from_cell(Cell, Device)) :-
     ).
 
 %   A workpiece of the same height goes on top of this one, released
-%   1 mm above it as on a table.
+%   1 mm above it as on a table; there is room for one.
 method(drop_point(point(X, Y, Above))) :-
     get_val(at, At),
     (   At = point(X, Y, Z)
-    ->  get_val(height, Height),
-        Above is Z + Height + 1
+    ->  true
     ;   throw(error(existence_error(workpiece_location, self), drop_point))
-    ).
+    ),
+    (   get_val(contents, [])
+    ->  true
+    ;   resource_error(workpiece_top)
+    ),
+    get_val(height, Height),
+    Above is Z + Height + 1.
 
 method(located(Point)) :-
     must_be_point(Point),
@@ -237,7 +242,8 @@ method(drop_point(Point)) :-
 %
 %   A table holds workpieces side by side on a grid of 50 mm over its
 %   top.  drop_point/1 gives the first spot, row by row, that is free:
-%   a workpiece the table holds takes the spot it lies on, and one whose
+%   a workpiece the table holds takes the spots it lies on or too near
+%   (closer than the spacing less 10 mm on both axes), and one whose
 %   position is not known takes the first spot left.
 
 class(table, environment_model, [spacing = 50]).
@@ -269,11 +275,14 @@ located(Workpiece) :-
     instance_of(Workpiece, workpiece),
     Workpiece :: get_val(at, point(_, _, _)).
 
+%   A workpiece takes every spot it is closer to than the spacing less
+%   10 mm on both axes, also when it lies between spots.
 spot_taken(Located, Spacing, X-Y) :-
+    Near is Spacing - 10,
     member(Workpiece, Located),
     Workpiece :: get_val(at, point(WX, WY, _)),
-    abs(WX - X) < Spacing / 2,
-    abs(WY - Y) < Spacing / 2,
+    abs(WX - X) < Near,
+    abs(WY - Y) < Near,
     !.
 
 
@@ -311,5 +320,9 @@ method(next(Workpiece)) :-
 
 prolog:message(error(existence_error(model_content, Workpiece), _)) -->
     [ 'the model does not hold ~q'-[Workpiece] ].
+prolog:message(error(resource_error(table_space), _)) -->
+    [ 'the table has no free spot left' ].
+prolog:message(error(resource_error(workpiece_top), _)) -->
+    [ 'a workpiece lies on that workpiece already' ].
 prolog:message(error(existence_error(cell_device, Device), _)) -->
     [ 'the cell description has no device ~q'-[Device] ].

@@ -441,7 +441,8 @@ cycle_breaker(Cycle, Edges, Wanted, Split, W) :-
 %   Task-from_to(From, To), where the workpiece is when the task starts
 %   and where it is put, from the model and the tasks before it.  Targets
 %   are models, asked for their drop point now; a workpiece target's
-%   point is on top of where that workpiece will be.
+%   point is on top of where that workpiece will be (what lies on it now
+%   is moved away first).
 
 predicted_points(Jobs, Precedences, Points) :-
     topological_jobs(Jobs, Precedences, Ordered),
@@ -471,13 +472,19 @@ predict_job(job(Name, transfer(W, Target)), Where0-Points0, Where-Points) :-
     Where = [W-To|Where0],
     Points = [Name-from_to(From, To)|Points0].
 
-target_point(Target, Where, point(X, Y, Z)) :-
-    memberchk(Target-point(X, Y, Z0), Where),
-    !,
-    Target :: get_val(height, Height),
-    Z is Z0 + Height + 1.
 target_point(point(X, Y, Z), _, point(X, Y, Z)) :-
     !.
+target_point(Target, Where, point(X, Y, Z)) :-
+    instance_of(Target, workpiece),
+    !,
+    (   memberchk(Target-point(X, Y, Z0), Where)
+    ->  true
+    ;   Target :: get_val(at, point(X, Y, Z0))
+    ->  true
+    ;   throw(error(existence_error(workpiece_location, Target), _))
+    ),
+    Target :: get_val(height, Height),
+    Z is Z0 + Height + 1.
 target_point(Target, _, Point) :-
     Target :: drop_point(Point).
 

@@ -161,9 +161,14 @@ method(perform_job(job(Task, Action, Predecessors), Board)) :-
     deadline(Timeout, Deadline),
     await_predecessors(self, Predecessors, Board, Deadline),
     self :: now(Start),
-    catch(self :: Action, Error,
-          ( Board :: failed(Task, Error),
-            throw(Error) )),
+    (   catch(self :: Action, Error,
+              ( Board :: failed(Task, Error),
+                throw(Error) ))
+    ->  true
+    ;   Failure = error(failed_task(Task, Action), self),
+        Board :: failed(Task, Failure),
+        throw(Failure)
+    ),
     self :: now(End),
     Board :: completed(Task, self, Start, End).
 
@@ -503,7 +508,7 @@ method(enter_sections(Sections)) :-
     ->  Board = Board0
     ;   Board = none
     ),
-    foldl(enter_waiting(Cell, Board), Ordered, 0, Waits),
+    enter_in_order(Ordered, Cell, Board, 0, Waits),
     (   Waits > 0
     ->  exclusive(( get_val(section_waits, Waits0),
                     Waits1 is Waits0 + Waits,
@@ -520,6 +525,14 @@ method(keep_sections(Regions, Holding, Point)) :-
     maplist(leave, Leaving),
     set_val(sections, Keep).
 
+%   A section that cannot be entered leaves the ones entered before it.
+enter_in_order([], _, _, Waits, Waits).
+enter_in_order([Section|Sections], Cell, Board, Waits0, Waits) :-
+    enter_waiting(Cell, Board, Section, Waits0, Waits1),
+    catch(enter_in_order(Sections, Cell, Board, Waits1, Waits), Error,
+          ( leave(Section),
+            throw(Error) )).
+
 enter_waiting(Cell, Board, Section, Waits0, Waits) :-
     (   catch(enter(Section, 0), time_limit_exceeded, fail)
     ->  Waits = Waits0
@@ -532,30 +545,19 @@ enter_waiting(Cell, Board, Section, Waits0, Waits) :-
         )
     ).
 
-%   Waits for Section, looking at the board of the plan every 0.2 s
-%   (wall time) while the flag proloop_timeout allows.
+%   Waits for Section in its place in the queue, looking at the board of
+%   the plan every 0.2 s (wall time).
 enter_watching(none, Section) :-
     !,
     enter(Section).
 enter_watching(Board, Section) :-
     default_timeout(Timeout),
-    deadline(Timeout, Deadline),
-    enter_watching(Board, Section, Deadline).
+    enter(Section, Timeout, [check(board_intact(Board))]).
 
-enter_watching(Board, Section, Deadline) :-
-    remaining(Deadline, Left),
-    (   Left == 0
-    ->  throw(time_limit_exceeded)
-    ;   Board :: failure(Task)
-    ->  throw(error(existence_error(completed_task, Task), Section))
-    ;   Slice = 0.2,
-        (   Left == infinite
-        ->  Wait = Slice
-        ;   Wait is min(Slice, Left)
-        ),
-        catch(enter(Section, Wait), time_limit_exceeded, fail)
-    ->  true
-    ;   enter_watching(Board, Section, Deadline)
+board_intact(Board) :-
+    (   Board :: failure(Task)
+    ->  throw(error(existence_error(completed_task, Task), _))
+    ;   true
     ).
 
 leg_time(Robot, Speed, Kind-Point, From-Joints0-T0, Point-Joints-T) :-
@@ -682,6 +684,8 @@ prolog:message(error(existence_error(workpiece_location, Workpiece), _)) -->
 prolog:message(error(existence_error(held_workpiece, Robot), Context)) -->
     { nonvar(Context), Context = place(Target) },
     [ '~q cannot place anything at ~q: it holds no workpiece'-[Robot, Target] ].
+prolog:message(error(failed_task(Task, Action), Robot)) -->
+    [ '~q failed task ~q: ~q failed'-[Robot, Task, Action] ].
 prolog:message(error(existence_error(completed_task, Task), _)) -->
     [ 'the plan stopped: its task ~q failed'-[Task] ].
 prolog:message(error(domain_error(rvm1_device, Device), Robot)) -->
