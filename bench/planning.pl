@@ -58,21 +58,17 @@ main :-
     chart(Rows),
     format("~nWrote out/bench/planning.txt and out/bench/planning.svg~n").
 
-%   measure(+Job, +Robots, -Row): plans Job for the first Robots robots,
-%   timing the planning, and runs the plan once.
+%   measure(+Job, +Robots, -Row): in a cell set up for Job, times the
+%   planning alone for the first Robots robots, then runs the plan once.
 measure(Job, Count, row(Job, Count, Tasks, Length, Seconds, Waits, PlanWall)) :-
     format(user_error, "  ~w, ~d robot(s)~n", [Job, Count]),
-    best_time(with_job(Job, Count, plan_only), 3, PlanWall),
-    with_job(Job, Count, run(Tasks, Length, Seconds, Waits)).
+    setup_call_cleanup(set_up(Job, Count, Cell),
+                       plan_and_run(Job, Tasks, Length, Seconds, Waits, PlanWall),
+                       tear_down(Cell)).
 
-with_job(Job, Count, What) :-
-    setup_call_cleanup(set_up(Job, Count, Cell), act(What, Job), tear_down(Cell)).
-
-act(plan_only, Job) :-
+plan_and_run(Job, Tasks, Length, Seconds, Waits, PlanWall) :-
     job(Job, _, Goal),
-    planner :: plan(Goal, _).
-act(run(Tasks, Length, Seconds, Waits), Job) :-
-    job(Job, _, Goal),
+    best_time(planner :: plan(Goal, _), 3, PlanWall),
     planner :: [plan(Goal, Plan), execute(Plan, run(Seconds, _))],
     Plan = plan(problem(TaskList, _), schedule(Length, _, _, _), _),
     length(TaskList, Tasks),

@@ -20,6 +20,7 @@
             cell_regions/2,             % +Cell, -Regions
             cell_places/2,              % +Cell, -Places
             cell_to_arm/4,              % +Cell, +Arm, +CellPoint, -ArmPoint
+            must_be_cell_point/1,       % @Point
             cell_svg/2,                 % +Cell, +File
             cell_timeline_svg/2,        % +Cell, +File
             cell_default_description/1, % -Description
@@ -439,6 +440,21 @@ cell_places(Cell, Places) :-
     cell_description(Cell, Description),
     include([Item]>>(Item = place(_, _)), Description, Places).
 
+%!  must_be_cell_point(@Point) is det.
+%
+%   Checks that Point is point(X,Y,Z) with numbers, a point in cell
+%   coordinates.
+%
+%   @error instantiation_error if Point is unbound
+%   @error domain_error(cell_point, Point) otherwise
+
+must_be_cell_point(Point) :-
+    (   Point = point(X, Y, Z)
+    ->  maplist(must_be(number), [X, Y, Z])
+    ;   must_be(nonvar, Point),
+        domain_error(cell_point, Point)
+    ).
+
 %!  cell_to_arm(+Cell, +Arm, +CellPoint, -ArmPoint) is det.
 %
 %   ArmPoint is CellPoint, a term point(X,Y,Z) in cell coordinates, in the
@@ -455,10 +471,8 @@ cell_to_arm(Cell, Arm, CellPoint, point(AX, AY, AZ)) :-
     ),
     option_or(base(BX, BY, BZ), Options, base(0, 0, 0)),
     option(yaw(Yaw), Options, 0),
-    (   CellPoint = point(X, Y, Z)
-    ->  maplist(must_be(number), [X, Y, Z])
-    ;   domain_error(cell_point, CellPoint)
-    ),
+    must_be_cell_point(CellPoint),
+    CellPoint = point(X, Y, Z),
     A is -Yaw*pi/180,
     DX is X - BX, DY is Y - BY,
     AX is DX*cos(A) - DY*sin(A),

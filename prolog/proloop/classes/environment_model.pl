@@ -6,7 +6,7 @@
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
-:- use_module(library(proloop/cell), [cell_description/2]).
+:- use_module(library(proloop/cell), [cell_description/2, must_be_cell_point/1]).
 
 /** <module> Environment model classes
 
@@ -155,7 +155,7 @@ method(drop_point(point(X, Y, Above))) :-
     Above is Z + Height + 1.
 
 method(located(Point)) :-
-    must_be_point(Point),
+    must_be_cell_point(Point),
     set_val(at, Point).
 
 method(identified(Code)) :-
@@ -168,16 +168,8 @@ method(held_by(Robot)) :-
 
 method(put_at(Holder, Point)) :-
     must_be(atom, Holder),
-    must_be_point(Point),
+    must_be_cell_point(Point),
     exclusive(( set_val(holder, Holder), set_val(at, Point) )).
-
-must_be_point(Point) :-
-    (   Point = point(X, Y, Z)
-    ->  maplist(must_be(number), [X, Y, Z])
-    ;   var(Point)
-    ->  instantiation_error(Point)
-    ;   domain_error(cell_point, Point)
-    ).
 
 
 %   Class conveyor.

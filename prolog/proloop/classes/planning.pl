@@ -7,6 +7,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
+:- use_module(library(ordsets)).
 :- use_module(library(aggregate)).
 :- use_module(library(proloop/schedule)).
 :- use_module(library(proloop/task_graph), [problem_graph/2]).
@@ -314,13 +315,9 @@ moving_fixpoint(Moving0, Wanted, Holders, Moving) :-
     sort(New0, New),
     (   New == []
     ->  Moving = Moving0
-    ;   ord_union_all(Moving0, New, Moving1),
+    ;   ord_union(Moving0, New, Moving1),
         moving_fixpoint(Moving1, Wanted, Holders, Moving)
     ).
-
-ord_union_all(A, B, C) :-
-    append(A, B, AB),
-    sort(AB, C).
 
 %   X lies on V and must make way: V is a workpiece that moves, or
 %   another workpiece is to be put on the workpiece or at the place V.

@@ -15,7 +15,7 @@
 :- use_module(library(proloop/cell), [cell_description/2, cell_regions/2,
                                       cell_places/2, cell_to_arm/4,
                                       cell_attach/1, cell_detach/1, cell_arm_state/3,
-                                      cell_time/2, cell_wait/2]).
+                                      cell_time/2, cell_wait/2, must_be_cell_point/1]).
 
 /** <module> Robot classes
 
@@ -370,8 +370,7 @@ method(point_joints(Point, Previous, Joints)) :-
     ->  domain_error(reachable_point, Point)
     ;   Previous == none
     ->  Solutions = [Joints|_]
-    ;   map_list_to_pairs(joint_distance(Previous), Solutions, Keyed),
-        keysort(Keyed, [_-Joints|_])
+    ;   nearest_joints(Previous, Solutions, Joints)
     ).
 
 method(define(N, Target)) :-
@@ -475,7 +474,6 @@ method(through_regions(Target, Instruction)) :-
 %   from the joint path; other motions go straight.
 method(motion_path(Target, Instruction, Path)) :-
     arm_of(self, Cell, Arm),
-    self :: position(Start),
     (   joint_motion_end(Instruction, End),
         cell_arm_state(Cell, Arm, State),
         memberchk(joints(A1, A2, A3, A4, A5), State),
@@ -488,7 +486,8 @@ method(motion_path(Target, Instruction, Path)) :-
                   rvm1_forward(Joints, pose(X, Y, Z, _, _)),
                   arm_to_cell(Cell, Arm, point(X, Y, Z), Point) ),
                 Path)
-    ;   Path = [Start, Target]
+    ;   self :: position(Start),
+        Path = [Start, Target]
     ).
 
 %   enter_sections(+Sections) enters Sections in the standard order of
@@ -582,13 +581,6 @@ distance(point(X1, Y1, Z1), point(X2, Y2, Z2), D) :-
 joint_distance(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), D) :-
     D is max(max(max(abs(A1-B1), abs(A2-B2)), max(abs(A3-B3), abs(A4-B4))), abs(A5-B5)).
 
-must_be_cell_point(Point) :-
-    (   Point = point(X, Y, Z)
-    ->  maplist(must_be(number), [X, Y, Z])
-    ;   must_be(nonvar, Point),
-        domain_error(cell_point, Point)
-    ).
-
 arm_of(Self, Cell, Arm) :-
     instance_device(Self, Device),
     (   Device = arm(Cell, Arm)
@@ -636,6 +628,11 @@ end_joints(joints(J1, J2, J3, J4, J5), _, joints(J1, J2, J3, J4, J5)).
 end_joints(pose(X, Y, Z, P, R), From, Joints) :-
     rvm1_backward_all(pose(X, Y, Z, P, R), Solutions),
     Solutions \== [],
+    nearest_joints(From, Solutions, Joints).
+
+%   The solution that needs the least turn of any joint from From, the
+%   one the controller chooses.
+nearest_joints(From, Solutions, Joints) :-
     map_list_to_pairs(joint_distance(From), Solutions, Keyed),
     keysort(Keyed, [_-Joints|_]).
 
