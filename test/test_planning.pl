@@ -16,7 +16,8 @@
 %   tp_right and the workpieces of Stacks, Table-[Bottom, ..., Top], as
 %   models without a cell, and the planner tp_planner (aside tp_right).
 with_world(Stacks, Goal) :-
-    setup_call_cleanup(create_world(Stacks), Goal, destroy_world).
+    setup_call_cleanup(create_world(Stacks), Goal,
+                       destroy_instances([workpiece, table, planning])).
 
 create_world(Stacks) :-
     (table) :: create(tp_left, none),
@@ -31,9 +32,9 @@ create_stack([W|Ws], Below) :-
     Below :: put(W),
     create_stack(Ws, W).
 
-destroy_world :-
+destroy_instances(Classes) :-
     forall(( instance_of(Object, Class),
-             memberchk(Class, [workpiece, table, planning]) ),
+             memberchk(Class, Classes) ),
            catch(Object :: destroy, _, true)).
 
 tasks(Goal, Jobs, Precedences) :-
@@ -178,9 +179,7 @@ open_planning_cell(Cell) :-
     tp_planner :: [ set_val(robots, [tp_robot1, tp_robot2]), set_val(aside, tp_south) ].
 
 close_planning_cell(Cell) :-
-    forall(( instance_of(Object, Class),
-             memberchk(Class, [workpiece, table, planning, rv_m1]) ),
-           catch(Object :: destroy, _, true)),
+    destroy_instances([workpiece, table, planning, rv_m1]),
     forall(between(1, 4, Port), disconnect_port(Port)),
     catch(cell_close(Cell), _, true).
 

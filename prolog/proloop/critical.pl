@@ -171,11 +171,10 @@ known_section(Name) :-
     ;   existence_error(critical_section, Name)
     ).
 
-%   acquire(+Name, +Timeout) is semidet: fails if Timeout ran out.
-
-%   The request is made in the setup, where no signal can interrupt, and
-%   settled in the cleanup: a thread cancelled at any point leaves no
-%   request behind and loses no grant.
+%   acquire(+Name, +Timeout[, +Watch]) is semidet: fails if Timeout ran
+%   out.  The request is made in the setup, where no signal can
+%   interrupt, and settled in the cleanup: a thread cancelled at any
+%   point leaves no request behind and loses no grant.
 
 acquire(Name, Timeout) :-
     acquire(Name, Timeout, none).

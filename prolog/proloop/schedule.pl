@@ -145,19 +145,12 @@ run_algorithm(list(Priority), Context0, Bound, _, Length, Bound, Starts) :-
     with_priority(Context0, Priority, Context),
     list_schedule(Context, Length, Starts).
 run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
-    with_priority(Context, hlfet, HlfetContext),
-    list_schedule(Context, L1, S1),
-    list_schedule(HlfetContext, L2, S2),
-    (   L2 < L1
-    ->  Incumbent = incumbent(L2, S2)
-    ;   Incumbent = incumbent(L1, S1)
-    ),
     get_time(Now),
     (   Deadline == inf
     ->  Stop = inf
     ;   Stop is Now + (Deadline - Now) / 5
     ),
-    perturbed_list_schedules(list_schedule, Context, Bound, Stop, Incumbent),
+    best_list_schedule(list_schedule, Context, Bound, Stop, Incumbent),
     Incumbent = incumbent(Length0, _),
     deadline_bound(Context, Bound, Length0, Deadline, Bound1),
     (   Length0 =< Bound1
@@ -165,6 +158,21 @@ run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     ;   search(Search, Context, Bound1, Deadline, Incumbent, Lower)
     ),
     Incumbent = incumbent(Length, Starts).
+
+%   best_list_schedule(:Scheduler, +Context, +Bound, +Stop, -Incumbent):
+%   Incumbent is incumbent(Length, Starts), the best of the CP/MISF and
+%   HLFET list schedules of call(Scheduler, Context, Length, Starts) and
+%   of the disturbed ones of perturbed_list_schedules/5.
+
+best_list_schedule(Scheduler, Context, Bound, Stop, Incumbent) :-
+    with_priority(Context, hlfet, HlfetContext),
+    call(Scheduler, Context, L1, S1),
+    call(Scheduler, HlfetContext, L2, S2),
+    (   L2 < L1
+    ->  Incumbent = incumbent(L2, S2)
+    ;   Incumbent = incumbent(L1, S1)
+    ),
+    perturbed_list_schedules(Scheduler, Context, Bound, Stop, Incumbent).
 
 %   perturbed_list_schedules(:Scheduler, +Context, +Bound, +Stop,
 %   !Incumbent) runs call(Scheduler, Context, Length, Starts) with the
@@ -293,15 +301,7 @@ run_with_resources(list(Priority), Context0, Masks, _, _, Length, Starts) :-
     with_priority(Context0, Priority, Context),
     resource_list_schedule(Masks, Context, Length, Starts).
 run_with_resources(_, Context, Masks, Bound, Deadline, Length, Starts) :-
-    with_priority(Context, hlfet, HlfetContext),
-    resource_list_schedule(Masks, Context, L1, S1),
-    resource_list_schedule(Masks, HlfetContext, L2, S2),
-    (   L2 < L1
-    ->  Incumbent = incumbent(L2, S2)
-    ;   Incumbent = incumbent(L1, S1)
-    ),
-    perturbed_list_schedules(resource_list_schedule(Masks), Context, Bound, Deadline,
-                             Incumbent),
+    best_list_schedule(resource_list_schedule(Masks), Context, Bound, Deadline, Incumbent),
     Incumbent = incumbent(Length, Starts).
 
 %   resource_list_schedule(+Masks, +Context, -Length, -Starts): list

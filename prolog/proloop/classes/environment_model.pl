@@ -255,7 +255,8 @@ method(drop_point(point(X, Y, Z))) :-
                    + (Spot // Columns)*Spacing ),
             Spots),
     partition(located, Contents, Located, Unlocated),
-    exclude(spot_taken(Located, Spacing), Spots, Free),
+    maplist(position_of, Located, Positions),
+    exclude(spot_taken(Positions, Spacing), Spots, Free),
     length(Unlocated, Skip),
     (   length(Before, Skip),
         append(Before, [X-Y|_], Free)
@@ -267,12 +268,14 @@ located(Workpiece) :-
     instance_of(Workpiece, workpiece),
     Workpiece :: get_val(at, point(_, _, _)).
 
+position_of(Workpiece, Point) :-
+    Workpiece :: get_val(at, Point).
+
 %   A workpiece takes every spot it is closer to than the spacing less
 %   10 mm on both axes, also when it lies between spots.
-spot_taken(Located, Spacing, X-Y) :-
+spot_taken(Positions, Spacing, X-Y) :-
     Near is Spacing - 10,
-    member(Workpiece, Located),
-    Workpiece :: get_val(at, point(WX, WY, _)),
+    member(point(WX, WY, _), Positions),
     abs(WX - X) < Near,
     abs(WY - Y) < Near,
     !.
