@@ -5,6 +5,11 @@
 #
 # SWIPL, SWIARCH, PACKSODIR and SOEXT come from the environment when the
 # pack is built by SWI-Prolog; the defaults suit a checkout.
+#
+# On a fresh machine `deps` installs swipl, so nothing here may run a tool
+# while the Makefile is parsed: every variable that calls one is expanded
+# lazily (`=`, never `:=`), and the targets that need swipl run in a
+# sub-make started after `deps`.
 
 SHELL     := /bin/bash
 SWIPL     ?= swipl
@@ -15,14 +20,15 @@ CARGO     ?= cargo
 CARGO_TARGET_DIR ?= target
 export CARGO_TARGET_DIR
 
-NATIVE    := $(PACKSODIR)/proloop_native.$(SOEXT)
-BUILT     := $(CARGO_TARGET_DIR)/release/libproloop_native.$(SOEXT)
+NATIVE     = $(PACKSODIR)/proloop_native.$(SOEXT)
+BUILT      = $(CARGO_TARGET_DIR)/release/libproloop_native.$(SOEXT)
 PLRUN     := $(SWIPL) -p library=prolog
 TESTS     := $(sort $(wildcard test/test_*.pl))
 BENCHES   := $(sort $(wildcard bench/*.pl))
 
-.PHONY: all check install deps native demo test test-cargo test-prolog \
-        test-pack bench examples clean
+.PHONY: all check install deps native demo demo-run test test-run \
+        test-cargo test-prolog test-make test-pack bench bench-run examples \
+        examples-run clean
 
 all: native
 
@@ -40,18 +46,25 @@ install:
 deps:
 	@sh .ci/install-deps
 
-demo: deps all
+demo: deps
+	@$(MAKE) --no-print-directory demo-run
+
+demo-run: all
 	$(PLRUN) examples/sorting_cell.pl
 	@echo
 	$(PLRUN) examples/plan_and_schedule.pl
 
 # Each stage appends "N passed, N failed" to out/test/summary; the last
 # line sums them.
-test: deps all
+test: deps
+	@$(MAKE) --no-print-directory test-run
+
+test-run: all
 	@rm -rf out/test && mkdir -p out/test
 	@status=0; \
 	$(MAKE) --no-print-directory test-cargo || status=1; \
 	$(MAKE) --no-print-directory test-prolog || status=1; \
+	$(MAKE) --no-print-directory test-make || status=1; \
 	$(MAKE) --no-print-directory test-pack || status=1; \
 	sh .ci/sum-results out/test/summary || status=1; \
 	exit $$status
@@ -73,14 +86,23 @@ test-prolog:
 	grep -q '^plunit:' out/test/plunit.log || echo "0 passed, 1 failed" >> out/test/summary; \
 	exit $$status
 
+test-make:
+	@sh test/make_order.sh >> out/test/summary
+
 test-pack:
 	@sh test/pack_install.sh >> out/test/summary
 
-bench: deps all
+bench: deps
+	@$(MAKE) --no-print-directory bench-run
+
+bench-run: all
 	@mkdir -p out/bench
 	@for b in $(BENCHES); do echo "== $$b"; $(SWIPL) -O -p library=prolog $$b || exit 1; done
 
-examples: deps all
+examples: deps
+	@$(MAKE) --no-print-directory examples-run
+
+examples-run: all
 	@for e in examples/*.pl; do echo "== $$e"; $(PLRUN) $$e || exit 1; done
 
 clean:
