@@ -3,6 +3,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(readutil)).
+:- use_module(library(time), [call_with_time_limit/2]).
 :- use_module(library(proloop/cell)).
 :- use_module(library(proloop/kinematics), [rvm1_backward/2]).
 
@@ -490,3 +491,171 @@ test(description_keeps_added_workpieces) :-
     assertion(last(D, workpiece(n1, _))).
 
 :- end_tests(cell_record).
+
+
+		 /*******************************
+		 *      INPUT AT THE EDGES       *
+		 *******************************/
+
+:- begin_tests(cell_edges).
+
+%   urdf_variant(+Edit, -File): the shipped URDF with one attribute
+%   replaced, written to a temporary file.
+urdf_variant(From-To, File) :-
+    module_property(test_cell, file(Here)),
+    file_directory_name(Here, Dir),
+    atom_concat(Dir, '/../native/core/data/rv_m1.urdf', Shipped),
+    read_file_to_string(Shipped, Text, []),
+    once(sub_string(Text, Before, _, After, From)),
+    sub_string(Text, 0, Before, _, Head),
+    sub_string(Text, _, After, 0, Tail),
+    test_file(urdf, File),
+    setup_call_cleanup(open(File, write, Out),
+                       format(Out, "~s~s~s", [Head, To, Tail]),
+                       close(Out)).
+
+%   A URDF nested 30,000 elements deep is refused before the recursive
+%   XML reader sees it, which would overflow the stack.
+test(deep_urdf, [error(domain_error(cell_description, _), context(_, Message))]) :-
+    test_file(urdf, File),
+    setup_call_cleanup(open(File, write, Out),
+                       ( write(Out, '<robot>'),
+                         forall(between(1, 30000, _), write(Out, '<a>')),
+                         forall(between(1, 30000, _), write(Out, '</a>')),
+                         write(Out, '</robot>') ),
+                       close(Out)),
+    catch(cell_open([arm(a1, [urdf(File)])], _, []), E,
+          ( E = error(_, context(_, Message)),
+            assertion(sub_string(Message, _, _, _, "nest deeper")),
+            throw(E) )).
+
+test(nan_in_urdf, [error(domain_error(cell_description, _), _)]) :-
+    urdf_variant("xyz=\"0 0 0.3\""-"xyz=\"nan 0 0.3\"", File),
+    cell_open([arm(a1, [urdf(File)])], _, []).
+
+test(crawling_urdf_joint, [error(domain_error(cell_description, _), _)]) :-
+    urdf_variant("velocity=\"1.2566370614359172\""-"velocity=\"1e-300\"", File),
+    cell_open([arm(a1, [urdf(File)])], _, []).
+
+test(tiny_realtime_factor, [error(domain_error(cell_mode, realtime(1.0e-300)))]) :-
+    cell_open(default, _, [mode(realtime(1.0e-300))]).
+
+test(huge_realtime_factor, [error(domain_error(cell_mode, realtime(1.0e9)))]) :-
+    cell_open(default, _, [mode(realtime(1.0e9))]).
+
+test(slow_realtime_is_a_cell) :-
+    with_cell(default, [mode(realtime(0.001))], C, cell_time(C, T)),
+    assertion(T =:= 0).
+
+test(endless_wait, [error(domain_error(cell_wait, _), _)]) :-
+    with_cell(default, [], C, cell_wait(C, 1.0e300)).
+
+test(infinite_wait, [error(domain_error(cell_wait, _), _)]) :-
+    X is inf,
+    with_cell(default, [], C, cell_wait(C, X)).
+
+test(command_as_codes, [R == "160.0,0.0,371.0,-90.0,0.0"]) :-
+    with_cell(default, [], C, cell_command(C, arm1, `WH`, R)).
+
+test(command_as_chars, [R == "0"]) :-
+    with_cell(default, [], C, cell_command(C, arm1, ['E', 'R'], R)).
+
+test(command_not_text, [error(type_error(text, f(x)))]) :-
+    with_cell(default, [], C, cell_command(C, arm1, f(x), _)).
+
+test(negative_cell, [error(existence_error(cell, cell(-1)))]) :-
+    cell_command(cell(-1), arm1, "WH", _).
+
+test(huge_cell_number, [error(existence_error(cell, cell(X)))]) :-
+    X is 10^30,
+    cell_time(cell(X), _).
+
+%   A megabyte command is a command error; its event keeps its start.
+test(overlong_command) :-
+    length(Blanks, 1000000),
+    maplist(=(0' ), Blanks),
+    append(`MP 300,0,200`, Blanks, Codes),
+    string_codes(Long, Codes),
+    with_cell(default, [], C,
+              ( cell_command(C, arm1, Long, Reply),
+                er(C, arm1, State),
+                cell_events(C, Events) )),
+    assertion(Reply == ""),
+    assertion(State == "2"),
+    memberchk(event(_, refused(arm1, Shown, 2, _)), Events),
+    string_length(Shown, Length),
+    assertion(Length < 100).
+
+test(nan_conveyor_speed, [error(domain_error(conveyor_speed, _), _)]) :-
+    X is nan,
+    with_cell(default, [], C, cell_set_conveyor_speed(C, conveyor, X)).
+
+%   The event log keeps the latest events; a list that starts before
+%   them says how many are missing, so nothing is lost unsaid.
+test(bounded_event_log) :-
+    with_cell(default, [event_log(100)], C,
+              ( forall(between(1, 500, _), cell_command(C, arm1, "WH", _)),
+                cell_events(C, All),
+                cell_events(C, 450, Latest) )),
+    All = [event(_, discarded(Discarded))|Kept],
+    length(Kept, KeptCount),
+    assertion(Discarded + KeptCount =:= 500),
+    assertion(KeptCount >= 100),
+    length(Latest, 50),
+    assertion(\+ memberchk(event(_, discarded(_)), Latest)).
+
+test(event_log_too_small, [error(domain_error(cell_event_log, _), _)]) :-
+    cell_open(default, _, [event_log(10)]).
+
+%   NaN is never written as term text that reads back as a variable.
+test(where_reply_is_finite) :-
+    with_cell(default, [], C, cell_arm_state(C, arm1, State)),
+    memberchk(pose(X, Y, Z, P, R), State),
+    assertion(maplist(number, [X, Y, Z, P, R])).
+
+:- end_tests(cell_edges).
+
+:- begin_tests(cell_resources).
+
+%   Opening and closing cells, and attaching a thread to each, leaves no
+%   atoms, exit hooks or memory behind that grow with the count.
+test(open_close_cycles_return_to_baseline) :-
+    cycle_cells(50),
+    garbage_collect_atoms,
+    statistics(atoms, Atoms0),
+    process_memory(Memory0),
+    cycle_cells(500),
+    garbage_collect_atoms,
+    statistics(atoms, Atoms),
+    process_memory(Memory),
+    assertion(Atoms - Atoms0 < 200),
+    assertion(Memory - Memory0 < 64 * 1024 * 1024).
+
+%   A thread that ends while attached lets go of every cell it attached
+%   to, also one opened after it attached to another: otherwise a wait
+%   in the cell would never end (the time limit fails the test).
+test(ended_thread_lets_the_clock_go) :-
+    with_cell(default, [], C1,
+      with_cell(default, [], C2,
+        ( thread_create(( cell_attach(C1), cell_attach(C2) ), Id, []),
+          thread_join(Id, Status),
+          assertion(Status == true),
+          call_with_time_limit(30, ( cell_wait(C1, 1), cell_wait(C2, 1) )) ))).
+
+cycle_cells(N) :-
+    forall(between(1, N, _),
+           ( cell_open(default, C, []),
+             cell_attach(C),
+             cell_command(C, arm1, "MJ 10,0,0,0,0", _),
+             cell_events(C, _),
+             cell_detach(C),
+             cell_close(C) )).
+
+%   The resident set of the process, in bytes.
+process_memory(Bytes) :-
+    read_file_to_string('/proc/self/statm', Text, []),
+    split_string(Text, " ", "", [_, Resident|_]),
+    number_string(Pages, Resident),
+    Bytes is Pages * 4096.
+
+:- end_tests(cell_resources).

@@ -386,4 +386,32 @@ test(messages) :-
     message_text(error(existence_error(workpiece_location, w), _), T3),
     assertion(sub_string(T3, _, _, _, "does not know where")).
 
+%   A robot that computes between the commands of a pick holds the cell's
+%   clock: its pick takes as much simulated time as one that does not,
+%   though another thread lets time pass all the while.
+test(pick_holds_the_clock_while_it_computes) :-
+    pick_duration(rv_m1, Plain),
+    pick_duration(tc_pondering_arm, Pondering),
+    assertion(abs(Plain - Pondering) < 0.015).
+
 :- end_tests(rv_m1).
+
+class(tc_pondering_arm, rv_m1, []).
+
+method(grip(State)) :-
+    sleep(0.05),
+    super :: grip(State).
+
+pick_duration(Class, Seconds) :-
+    with_cell(Cell, [Class-tc_arm-1, workpiece-tc_w1-none, magazine-tc_mag-none],
+              ( tc_w1 :: from_cell(Cell, w1),
+                tc_mag :: [from_cell(Cell, magazine), put(tc_w1)],
+                tc_arm :: speed(9),
+                thread_create(cell_wait(Cell, 30), Waiter, []),
+                sleep(0.01),
+                cell_time(Cell, Start),
+                tc_arm :: pick(tc_w1),
+                cell_time(Cell, End),
+                thread_join(Waiter, Status),
+                assertion(Status == true),
+                Seconds is End - Start )).

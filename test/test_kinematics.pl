@@ -229,3 +229,56 @@ test(non_number, [throws(error(type_error(number, x), _))]) :-
     rvm1_set_geometry([tool_length(x)]).
 
 :- end_tests(rvm1_geometry).
+
+
+		 /*******************************
+		 *   NUMBERS AT THE EDGE         *
+		 *******************************/
+
+:- begin_tests(rvm1_numbers, [cleanup(rvm1_set_geometry(default))]).
+
+%   10^20 = 2^20 * 5^20 is a float exactly, and 10^20 mod 360 = 280.
+test(huge_roll_is_reduced_exactly, [R =:= -80]) :-
+    rvm1_forward(joints(0, 0, 0, 0, 1.0e20), pose(_, _, _, _, R)).
+test(huge_roll_in_prolog_too, [R =:= -80]) :-
+    rvm1_forward_pl(joints(0, 0, 0, 0, 1.0e20), pose(_, _, _, _, R)).
+test(integer_angles_are_reduced_exactly, [P == Q]) :-
+    rvm1_forward(joints(30, 10, -40, 5, 0), P),
+    W is 30 + 360*10^12,
+    rvm1_forward(joints(W, 10, -40, 5, 0), Q).
+
+%   A pitch of 10^17 degrees is -80 degrees: the joints found reach the
+%   pose with pitch -80 exactly, not 34 mm away.
+test(huge_pitch_reaches_its_remainder) :-
+    rvm1_backward_all(pose(300, 50, 200, 1.0e17, 0), Huge),
+    rvm1_backward_all(pose(300, 50, 200, -80, 0), Plain),
+    assertion(Huge == Plain),
+    assertion(Huge \== []).
+
+test(nan_angle, [error(domain_error(finite_float, _))]) :-
+    X is nan,
+    rvm1_forward(joints(0, 0, 0, 0, X), _).
+test(infinite_coordinate, [error(domain_error(finite_float, _))]) :-
+    X is inf,
+    rvm1_backward_all(pose(X, 0, 300, 0, 0), _).
+test(integer_beyond_float, [error(domain_error(finite_float, X))]) :-
+    X is 10^400,
+    rvm1_forward(joints(0, 0, 0, 0, X), _).
+test(nan_in_a_batch, [error(domain_error(finite_float, _))]) :-
+    X is nan,
+    rvm1_backward_batch([pose(300, 0, 200, -90, 0), pose(300, X, 200, -90, 0)], _).
+test(pl_nan_angle, [error(domain_error(finite_float, _))]) :-
+    X is nan,
+    rvm1_forward_pl(joints(0, 0, 0, 0, X), _).
+test(pl_integer_beyond_float, [error(domain_error(finite_float, X))]) :-
+    X is 10^400,
+    rvm1_backward_all_pl(pose(X, 0, 0, 0, 0), _).
+test(nan_geometry, [error(domain_error(finite_float, _))]) :-
+    X is nan,
+    rvm1_set_geometry([forearm(X)]).
+test(kilometre_forearm, [error(domain_error(rvm1_geometry, _), _)]) :-
+    rvm1_set_geometry([forearm(1.0e7)]).
+test(huge_far_pose_is_unreachable, [fail]) :-
+    rvm1_backward(pose(1.0e300, 1.0e300, 0, 0, 0), _).
+
+:- end_tests(rvm1_numbers).

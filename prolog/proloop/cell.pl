@@ -112,15 +112,19 @@ have name spaces of their own.
 %   Description is `default` (the cell of cell_default_description/1),
 %   `two_tables` (cell_two_tables_description/1), a list of description
 %   terms, or file(File) with one description term per clause.  Options are mode(fast) (default) or mode(realtime(F))
-%   (F simulated seconds per wall second), seed(N) for the readers' fault
-%   injection, and trace(File) to write every event as a JSON line.  The
-%   handle can be used from any thread until cell_close/1; a cell is not
-%   garbage collected, so close it when done.
+%   (F simulated seconds per wall second, 0.001 =< F =< 10^6), seed(N)
+%   for the readers' fault injection, trace(File) to write every event as
+%   a JSON line, and event_log(N) for how many of the latest events
+%   cell_events/2 keeps at least (100..10^7, default 50,000; the trace
+%   file has them all).  The handle can be used from any thread until
+%   cell_close/1; a cell is not garbage collected, so close it when done.
 %
 %   @error type_error(list, Description) or domain_error(cell_item, Item)
 %   for a description that is not a list of description terms
 %   @error domain_error(cell_device_name, Name) for a bad or repeated name
-%   @error domain_error(cell_mode, Mode) for an unknown time mode
+%   @error domain_error(cell_mode, Mode) for an unknown time mode or a
+%   realtime factor out of range
+%   @error domain_error(cell_event_log, N) for an event log out of range
 
 cell_open(Description, Cell, Options) :-
     must_be(list, Options),
@@ -133,10 +137,14 @@ cell_open(Description, Cell, Options) :-
     ->  absolute_file_name(TraceFile, Trace)
     ;   Trace = ''
     ),
+    option(event_log(EventLog), Options, 0),
+    must_be(nonneg, EventLog),
     check_items(Items),
     foldl(item_line, Items, Lines, []),
     atomic_list_concat(Lines, '\n', Text),
-    cell_open_native(Text, Factor, Seed, Trace, Id),
+    catch(cell_open_native(Text, Factor, Seed, Trace, EventLog, Id),
+          error(domain_error(cell_mode, _), Context),
+          throw(error(domain_error(cell_mode, Mode), Context))),
     assertz(cell_record(Id, Items)),
     Cell = cell(Id).
 
@@ -197,7 +205,8 @@ cell_arms(Cell, Arms) :-
 %   decimal; `ER`: "0", "1" or "2") or "" for commands without one.  A
 %   command the controller cannot execute (bad syntax, an undefined
 %   position, out of reach) does not raise: it sets error state 2, to be
-%   read with `ER` and cleared with `RS`.  If the arm is executing a
+%   read with `ER` and cleared with `RS`; so does a command longer than
+%   255 bytes, whose event keeps only its start.  If the arm is executing a
 %   command sent by another thread, this one waits its turn.  A signal to
 %   the waiting thread (thread_signal/2) stops the arm where it is.
 %
@@ -207,7 +216,9 @@ cell_arms(Cell, Arms) :-
 cell_command(Cell, Arm, Command, Reply) :-
     cell_id(Cell, Id),
     must_be(atom, Arm),
-    cell_command_native(Id, Arm, Command, Reply).
+    must_be(text, Command),
+    text_to_string(Command, String),
+    cell_command_native(Id, Arm, String, Reply).
 
 %!  cell_attach(+Cell) is det.
 %!  cell_detach(+Cell) is det.
@@ -228,19 +239,15 @@ cell_command(Cell, Arm, Command, Reply) :-
 cell_attach(Cell) :-
     cell_id(Cell, Id),
     cell_attach_native(Id),
-    detach_at_exit(Id).
+    detach_at_exit.
 
-%   A thread that attaches again and again gets one exit hook per cell.
-detach_at_exit(Id) :-
-    (   nb_current('$proloop_detach_at_exit', Ids),
-        memberchk(Id, Ids)
+%   One exit hook per thread, whatever it attaches to and how often: it
+%   detaches the thread from every open cell.
+detach_at_exit :-
+    (   nb_current('$proloop_detach_at_exit', true)
     ->  true
-    ;   (   nb_current('$proloop_detach_at_exit', Ids0)
-        ->  true
-        ;   Ids0 = []
-        ),
-        nb_setval('$proloop_detach_at_exit', [Id|Ids0]),
-        thread_at_exit(catch(cell_detach_native(Id), _, true))
+    ;   thread_at_exit(cell_detach_everywhere_native),
+        nb_setval('$proloop_detach_at_exit', true)
     ).
 
 cell_detach(Cell) :-
@@ -283,6 +290,8 @@ cell_wait(Cell, Seconds) :-
 %       Arm/Link (links base, body, upper_arm, forearm, wrist, hand)
 %     - gripped(Arm, Workpiece), released(Arm, Workpiece)
 %     - read(Reader, Result), added(Workpiece)
+%     - discarded(N): first in the list when N of the events asked for
+%       are no longer kept (see the option event_log(N) of cell_open/3)
 
 cell_events(Cell, Events) :-
     cell_events(Cell, 0, Events).
@@ -511,7 +520,11 @@ cell_id(Cell, _) :-
     instantiation_error(Cell).
 cell_id(cell(Id), Id) :-
     integer(Id),
-    !.
+    !,
+    (   Id >= 1, Id =< 0x7fffffffffffffff
+    ->  true
+    ;   existence_error(cell, cell(Id))
+    ).
 cell_id(Cell, _) :-
     type_error(cell, Cell).
 

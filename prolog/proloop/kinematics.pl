@@ -50,6 +50,9 @@ the geometry set with rvm1_set_geometry/1.
 %
 %   @error instantiation_error if Joints is not sufficiently instantiated
 %   @error type_error(number, X) if an angle is not a number
+%   @error domain_error(finite_float, X) if an angle is NaN, infinite or
+%   an integer too large for a float (angles of any finite float size are
+%   reduced exactly: 1.0e20 degrees is -80 degrees)
 %   @error domain_error(rvm1_joints, Joints) if Joints is not joints/5
 
 rvm1_forward(Joints, Pose) :-
@@ -181,7 +184,9 @@ refresh_geometry_cache :-
 %   As rvm1_forward/2, computed in Prolog.
 
 rvm1_forward_pl(Joints, Pose) :-
-    joint_values(Joints, Waist, Shoulder, Elbow, Pitch, Roll),
+    joint_values(Joints, Waist0, Shoulder0, Elbow0, Pitch0, Roll0),
+    maplist(normalize_degrees, [Waist0, Shoulder0, Elbow0, Pitch0, Roll0],
+            [Waist, Shoulder, Elbow, Pitch, Roll]),
     geometry_cache(lengths(ShoulderHeight, UpperArm, Forearm, Hand), _),
     S is Shoulder*pi/180,
     F is S + Elbow*pi/180,
@@ -214,7 +219,9 @@ rvm1_backward_pl(Pose, Joints) :-
 %   As rvm1_backward_all/2, computed in Prolog.
 
 rvm1_backward_all_pl(Pose, Solutions) :-
-    pose_values(Pose, X, Y, Z, P, R),
+    pose_values(Pose, X, Y, Z, P0, R0),
+    normalize_degrees(P0, P),
+    normalize_degrees(R0, R),
     geometry_cache(Lengths, Limits),
     Azimuth is atan2(Y, X)*180/pi,
     Radial is sqrt(X*X + Y*Y),
@@ -300,13 +307,19 @@ in_range(Angle, Low, High) :-
     Angle =< High + 1.0e-9.
 
 %   normalize_degrees(+Angle, -Normalized): Normalized is Angle mapped
-%   into (-180, 180], as the native code does.
+%   into (-180, 180], as the native code does.  The integral part is
+%   reduced in integer arithmetic and the fractional part of a float is
+%   exact, so huge angles lose nothing.
 
 normalize_degrees(Angle, Normalized) :-
-    Wrapped is Angle - 360*floor(Angle/360),
-    (   Wrapped > 180
-    ->  Normalized is Wrapped - 360.0
-    ;   Normalized is float(Wrapped)
+    (   Angle > -180, Angle =< 180
+    ->  Normalized is float(Angle)
+    ;   Whole is truncate(Angle),
+        Wrapped is Whole mod 360 + (Angle - Whole),
+        (   Wrapped > 180
+        ->  Normalized is Wrapped - 360.0
+        ;   Normalized is float(Wrapped)
+        )
     ).
 
 joint_values(Joints, J1, J2, J3, J4, J5) :-
@@ -322,6 +335,18 @@ numeric_compound(Term, Name, Domain) :-
     ->  instantiation_error(Term)
     ;   compound(Term), compound_name_arity(Term, Name, 5)
     ->  Term =.. [_|Values],
-        maplist(must_be(number), Values)
+        maplist(must_be_finite_float, Values)
     ;   domain_error(Domain, Term)
+    ).
+
+%   must_be_finite_float(@Value): Value is a number that a float holds,
+%   neither NaN nor infinite, as the native transformation demands.
+
+must_be_finite_float(Value) :-
+    must_be(number, Value),
+    (   catch(Float is float(Value), error(evaluation_error(_), _), fail),
+        Float =:= Float,
+        abs(Float) =< 1.7976931348623157e308
+    ->  true
+    ;   domain_error(finite_float, Value)
     ).

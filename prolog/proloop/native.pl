@@ -4,12 +4,13 @@
             rvm1_backward_batch_native/2,% +Poses, -Solutions
             rvm1_geometry_native/1,      % -Geometry
             rvm1_set_geometry_native/1,  % +Geometry
-            cell_open_native/5,          % +Lines, +Factor, +Seed, +Trace, -Id
+            cell_open_native/6,          % +Lines, +Factor, +Seed, +Trace, +Log, -Id
             cell_close_native/1,         % +Id
             cell_arms_native/2,          % +Id, -Text
             cell_command_native/4,       % +Id, +Arm, +Command, -Reply
             cell_attach_native/1,        % +Id
             cell_detach_native/1,        % +Id
+            cell_detach_everywhere_native/0,
             cell_time_native/2,          % +Id, -Seconds
             cell_wait_native/2,          % +Id, +Seconds
             cell_events_native/3,        % +Id, +From, -Text

@@ -11,6 +11,7 @@ use crate::cell_text;
 use proloop_core::cell::description::Description;
 use proloop_core::cell::reader::Faults;
 use proloop_core::cell::shared::{SharedCell, TimeMode, WaitError};
+use proloop_core::cell::DEFAULT_EVENT_LOG;
 use proloop_core::cell::{Cell, CellError, CellOptions};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -64,6 +65,10 @@ fn raise_cell_error<C: QueryableContextType, R>(
         CellError::Description(_) | CellError::Model { .. } | CellError::BadDevice(_) => {
             term! {context: domain_error(cell_description, #culprit)}?
         }
+        CellError::Domain { domain, .. } => {
+            let domain = Atom::new(domain);
+            term! {context: domain_error(#&domain, #culprit)}?
+        }
     };
     raise_message(context, formal, &message)
 }
@@ -84,8 +89,9 @@ fn raise_wait_error<C: QueryableContextType, R>(
 
 fn lookup<C: QueryableContextType>(context: &Context<C>, id_term: &Term) -> PrologResult<(u64, Arc<SharedCell>)> {
     let id: u64 = id_term.get_ex()?;
-    match registry().get(&id) {
-        Some(cell) => Ok((id, Arc::clone(cell))),
+    let found = registry().get(&id).cloned();
+    match found {
+        Some(cell) => Ok((id, cell)),
         None => no_cell(context, id),
     }
 }
@@ -114,24 +120,38 @@ fn atom_name(term: &Term) -> PrologResult<String> {
 }
 
 predicates! {
-    /// cell_open_native(+Lines, +Factor, +Seed, +TraceFile, -Id): Factor 0
-    /// is fast mode; TraceFile '' writes no trace.
-    semidet fn cell_open_native(context, lines_term, factor_term, seed_term, trace_term, id_term) {
+    /// cell_open_native(+Lines, +Factor, +Seed, +TraceFile, +EventLog, -Id):
+    /// Factor 0 is fast mode; TraceFile '' writes no trace; EventLog 0 keeps
+    /// the default number of events.
+    semidet fn cell_open_native(context, lines_term, factor_term, seed_term, trace_term, log_term, id_term) {
         let lines = text(lines_term)?;
         let factor: f64 = factor_term.get_ex()?;
         let seed: u64 = seed_term.get_ex()?;
         let trace = text(trace_term)?;
+        let event_log = match log_term.get_ex::<u64>()? {
+            0 => DEFAULT_EVENT_LOG,
+            // Beyond usize the check in `Cell::open` refuses it as too large.
+            n => usize::try_from(n).unwrap_or(usize::MAX),
+        };
+        let mode = if factor == 0.0 {
+            TimeMode::Fast
+        } else {
+            match TimeMode::realtime(factor) {
+                Ok(mode) => mode,
+                Err(error) => return raise_cell_error(context, error, factor_term),
+            }
+        };
         let description = match Description::parse(&lines) {
             Ok(description) => description,
             Err(error) => return raise_cell_error(context, CellError::Description(error), lines_term),
         };
-        let options = CellOptions { seed, trace: (!trace.is_empty()).then(|| PathBuf::from(&trace)) };
+        let options = CellOptions { seed, trace: (!trace.is_empty()).then(|| PathBuf::from(&trace)), event_log };
         let cell = match Cell::open(description, &options) {
             Ok(cell) => cell,
             Err(error @ CellError::Trace(_)) => return raise_cell_error(context, error, trace_term),
+            Err(error @ CellError::Domain { .. }) => return raise_cell_error(context, error, log_term),
             Err(error) => return raise_cell_error(context, error, lines_term),
         };
-        let mode = if factor > 0.0 { TimeMode::Realtime(factor) } else { TimeMode::Fast };
         let id = NEXT_CELL.fetch_add(1, Ordering::Relaxed);
         registry().insert(id, Arc::new(SharedCell::new(cell, mode)));
         id_term.unify(id)
@@ -185,6 +205,17 @@ predicates! {
         Ok(())
     }
 
+    /// cell_detach_everywhere_native: the calling thread drives no cell any
+    /// more; run once as the thread ends, whatever it attached to.
+    semidet fn cell_detach_everywhere_native(_context) {
+        let cells: Vec<Arc<SharedCell>> = registry().values().cloned().collect();
+        let me = driver();
+        for cell in cells {
+            cell.detach(me);
+        }
+        Ok(())
+    }
+
     semidet fn cell_time_native(context, id_term, time_term) {
         let time = with_cell(context, id_term, id_term, |cell| Ok(cell.time()))?;
         time_term.unify((time * 1e6).round() / 1e6)
@@ -199,13 +230,25 @@ predicates! {
         }
     }
 
-    /// cell_events_native(+Id, +From, -Text): the events from index From on.
+    /// cell_events_native(+Id, +From, -Text): the events from index From
+    /// on, led by `discarded(N)` for the N of them the log no longer keeps.
     semidet fn cell_events_native(context, id_term, from_term, text_term) {
         let from: u64 = from_term.get_ex()?;
         let events = with_cell(context, id_term, id_term, |cell| {
             let events = cell.events();
-            let start = (from as usize).min(events.len());
-            Ok(cell_text::list(&events[start..], cell_text::event))
+            let dropped = cell.events_dropped();
+            let start = usize::try_from(from.saturating_sub(dropped)).map_or(events.len(), |s| s.min(events.len()));
+            let mut text = cell_text::list(&events[start..], cell_text::event);
+            if from < dropped {
+                let time = events.first().map_or(cell.time(), |e| e.time);
+                let marker = cell_text::discarded(time, dropped - from);
+                text = if start < events.len() {
+                    format!("[{marker},{}", &text[1..])
+                } else {
+                    format!("[{marker}]")
+                };
+            }
+            Ok(text)
         })?;
         text_term.unify(events.as_str())
     }
@@ -297,6 +340,7 @@ pub fn register() {
     register_cell_command_native();
     register_cell_attach_native();
     register_cell_detach_native();
+    register_cell_detach_everywhere_native();
     register_cell_time_native();
     register_cell_wait_native();
     register_cell_events_native();

@@ -40,8 +40,21 @@ fn quoted(text: &str, quote: char) -> String {
 }
 
 /// A float Prolog reads as a float, rounded to a microsecond or micrometre.
+/// NaN and infinities are written in SWI-Prolog's float syntax, so that
+/// they read back as floats and never as a variable or an atom.
 pub fn number(value: f64) -> String {
-    let rounded = (value * 1e6).round() / 1e6 + 0.0;
+    if value.is_nan() {
+        return "1.5NaN".to_string();
+    }
+    if value.is_infinite() {
+        return if value > 0.0 { "1.0Inf" } else { "-1.0Inf" }.to_string();
+    }
+    // Rounding figures beyond a billion would only overflow.
+    let rounded = if value.abs() < 1e9 {
+        (value * 1e6).round() / 1e6 + 0.0
+    } else {
+        value
+    };
     format!("{rounded:?}")
 }
 
@@ -91,6 +104,11 @@ pub fn event(event: &Event) -> String {
     format!("event({},{what})", number(event.time))
 }
 
+/// The event that stands for `count` events the log no longer keeps.
+pub fn discarded(time: f64, count: u64) -> String {
+    format!("event({},discarded({count}))", number(time))
+}
+
 pub fn list<T>(items: &[T], write: impl Fn(&T) -> String) -> String {
     let parts: Vec<String> = items.iter().map(write).collect();
     format!("[{}]", parts.join(","))
@@ -125,6 +143,9 @@ mod tests {
         assert_eq!(number(0.30000000000000004), "0.3");
         assert_eq!(number(2.0), "2.0");
         assert_eq!(number(-0.0000001), "0.0");
+        assert_eq!(number(f64::NAN), "1.5NaN");
+        assert_eq!(number(f64::NEG_INFINITY), "-1.0Inf");
+        assert_eq!(number(1.0e300), "1e300");
     }
 
     #[test]

@@ -15,6 +15,8 @@ use swipl::prelude::*;
 pub enum Fault {
     Instantiation,
     NotNumber(term_t),
+    /// A number that is NaN, infinite or too large for a float.
+    NotFinite(term_t),
     NotList(term_t),
     /// The term is not of the expected shape; the atom names the domain.
     Malformed {
@@ -30,6 +32,10 @@ pub fn raise<C: QueryableContextType, R>(context: &Context<C>, fault: Fault) -> 
         Fault::NotNumber(culprit) => {
             let culprit = unsafe { context.wrap_term_ref(culprit) };
             term! {context: error(type_error(number, #&culprit), _)}?
+        }
+        Fault::NotFinite(culprit) => {
+            let culprit = unsafe { context.wrap_term_ref(culprit) };
+            term! {context: error(domain_error(finite_float, #&culprit), _)}?
         }
         Fault::NotList(culprit) => {
             let culprit = unsafe { context.wrap_term_ref(culprit) };
@@ -139,9 +145,15 @@ impl<const N: usize> Scratch<N> {
                 if fli::PL_get_float(self.argument, value) == 0 {
                     return Err(if fli::PL_is_variable(self.argument) != 0 {
                         Fault::Instantiation
+                    } else if fli::PL_is_integer(self.argument) != 0 {
+                        // An integer beyond the range of a float.
+                        Fault::NotFinite(fli::PL_copy_term_ref(self.argument))
                     } else {
                         Fault::NotNumber(fli::PL_copy_term_ref(self.argument))
                     });
+                }
+                if !value.is_finite() {
+                    return Err(Fault::NotFinite(fli::PL_copy_term_ref(self.argument)));
                 }
             }
             Ok(values)

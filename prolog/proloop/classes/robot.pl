@@ -74,6 +74,14 @@ collision, 2 a command the controller could not execute).
 Points in the cell frame are reached with the tool pointing down, pitch
 and roll given by the variables `pitch` (-90) and `roll` (0).
 
+**The cell's clock.**  While an rv_m1 robot executes a command, picks
+or places, its thread drives the cell's clock (cell_attach/1): simulated
+time stands still while the thread computes between the commands of such
+a motion, so the robot's timeline does not depend on the machine's load.
+Between motions, and while it waits for a critical section, the thread
+lets go of the clock; performing a plan (perform/2), it holds it from the
+first job to the last.
+
 **Critical regions.**  A motion whose path from the tool point to the
 target meets a region of the cell description (cell_regions/2) first
 enters the critical section of that name (declared on first use
@@ -236,7 +244,27 @@ method(destroy) :-
            catch(leave(Section), error(permission_error(leave, _, _), _), true)),
     super :: destroy.
 
+%   A robot of a simulated cell drives the cell's clock while it executes
+%   a command, picks or places (cell_attach/1): simulated time stands
+%   still while it computes between the commands of one such motion, so
+%   its timeline does not depend on the load of the machine.  Between
+%   motions, and while it waits for a critical section, it lets go.
+method(pick(Workpiece)) :-
+    setup_call_cleanup(drive_cell(self, Attached),
+                       super :: pick(Workpiece),
+                       release_cell(Attached)).
+
+method(place(Target)) :-
+    setup_call_cleanup(drive_cell(self, Attached),
+                       super :: place(Target),
+                       release_cell(Attached)).
+
 method(command(Instruction)) :-
+    setup_call_cleanup(drive_cell(self, Attached),
+                       self :: controller_command(Instruction),
+                       release_cell(Attached)).
+
+method(controller_command(Instruction)) :-
     robot_command(Instruction, Command),
     port :: [write_robot(Command), write_robot("ER"), read_robot(Reply)],
     (   reply_error_state(Reply, State)
@@ -322,12 +350,10 @@ method(pause(Seconds)) :-
     cell_wait(Cell, Seconds).
 
 method(perform(Jobs, Board)) :-
-    arm_of(self, Cell, _),
-    setup_call_cleanup(( cell_attach(Cell),
-                         nb_setval('$proloop_driven_cell', Cell) ),
+    arm_of(self, _, _),
+    setup_call_cleanup(drive_cell(self, Attached),
                        super :: perform(Jobs, Board),
-                       ( nb_setval('$proloop_driven_cell', none),
-                         cell_detach(Cell) )).
+                       release_cell(Attached)).
 
 %   estimate(transfer(+From, +To), -Seconds): the time transfer/2 takes
 %   for a workpiece at cell point From put down at To, at the robot's
@@ -580,6 +606,24 @@ distance(point(X1, Y1, Z1), point(X2, Y2, Z2), D) :-
 
 joint_distance(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), D) :-
     D is max(max(max(abs(A1-B1), abs(A2-B2)), max(abs(A3-B3), abs(A4-B4))), abs(A5-B5)).
+
+%   drive_cell(+Robot, -Attached): attaches the calling thread to the cell
+%   of Robot's arm unless it drives that cell already; Attached is the
+%   cell attached here, for release_cell/1, or `none`.
+drive_cell(Self, Attached) :-
+    (   instance_device(Self, arm(Cell, _)),
+        \+ nb_current('$proloop_driven_cell', Cell)
+    ->  cell_attach(Cell),
+        nb_setval('$proloop_driven_cell', Cell),
+        Attached = Cell
+    ;   Attached = none
+    ).
+
+%   A cell closed meanwhile has no drivers left to detach.
+release_cell(none) :- !.
+release_cell(Cell) :-
+    nb_setval('$proloop_driven_cell', none),
+    catch(cell_detach(Cell), error(existence_error(cell, _), _), true).
 
 arm_of(Self, Cell, Arm) :-
     instance_device(Self, Device),

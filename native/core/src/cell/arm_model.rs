@@ -73,6 +73,94 @@ impl std::error::Error for ModelError {}
 
 const METRE: f64 = 1000.0;
 
+/// The largest URDF text accepted (bytes); an arm model is a few kilobytes.
+pub const MAX_URDF_BYTES: usize = 1 << 20;
+
+/// The deepest element nesting accepted: a URDF nests four levels
+/// (robot, link, collision, geometry). The XML reader recurses once per
+/// level, so an unbounded depth would overflow the stack.
+pub const MAX_URDF_DEPTH: usize = 32;
+
+/// No figure of the model may be larger (metres): a robot arm of ten
+/// metres is no RV-M1, and the physics runs in single precision.
+pub const MAX_URDF_LENGTH: f64 = 10.0;
+
+/// Joint top speeds must lie in this range (degrees per second): a slower
+/// joint would make a motion last for ever, a faster one is no arm.
+pub const JOINT_SPEED_RANGE: (f64, f64) = (0.1, 10_000.0);
+
+/// Checks size and element depth of an XML text before it is parsed, so
+/// that the recursive reader never sees an input that exhausts the stack.
+/// Comments, processing instructions, declarations and quoted attribute
+/// values are skipped; the count errs on the deep side for malformed text.
+fn check_xml_shape(text: &str) -> Result<(), ModelError> {
+    if text.len() > MAX_URDF_BYTES {
+        return Err(ModelError(format!(
+            "URDF of {} bytes is larger than {MAX_URDF_BYTES}",
+            text.len()
+        )));
+    }
+    let bytes = text.as_bytes();
+    let skip_to = |from: usize, end: &str| text[from..].find(end).map_or(bytes.len(), |at| from + at + end.len());
+    let (mut depth, mut at) = (0usize, 0usize);
+    while let Some(offset) = text[at..].find('<') {
+        let start = at + offset;
+        let rest = &text[start..];
+        if rest.starts_with("<!--") {
+            at = skip_to(start, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            at = skip_to(start, "]]>");
+        } else if rest.starts_with("<?") {
+            at = skip_to(start, "?>");
+        } else if rest.starts_with("<!") {
+            at = skip_to(start, ">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            at = skip_to(start, ">");
+        } else {
+            let (end, self_closing) = tag_end(bytes, start + 1);
+            if !self_closing {
+                depth += 1;
+                if depth > MAX_URDF_DEPTH {
+                    return Err(ModelError(format!("URDF elements nest deeper than {MAX_URDF_DEPTH}")));
+                }
+            }
+            at = end;
+        }
+    }
+    Ok(())
+}
+
+/// The index after the `>` that ends the tag opened before `from`, and
+/// whether it is `/>`; quoted attribute values may hold `>`.
+fn tag_end(bytes: &[u8], from: usize) -> (usize, bool) {
+    let mut quote = None;
+    for (index, &byte) in bytes.iter().enumerate().skip(from) {
+        match (quote, byte) {
+            (None, b'"' | b'\'') => quote = Some(byte),
+            (Some(open), _) if byte == open => quote = None,
+            (None, b'>') => return (index + 1, index > from && bytes[index - 1] == b'/'),
+            _ => {}
+        }
+    }
+    (bytes.len(), false)
+}
+
+/// Checks that every figure is finite and at most `limit` in magnitude.
+fn check_figures(what: &str, values: &[f64], limit: f64) -> Result<(), ModelError> {
+    match values.iter().find(|v| !(v.abs() <= limit)) {
+        Some(value) => Err(ModelError(format!(
+            "{what}: {value:?} is not a finite figure of magnitude up to {limit}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+fn check_origin(what: &str, origin: &urdf_rs::Pose) -> Result<(), ModelError> {
+    check_figures(&format!("{what} origin xyz"), &origin.xyz.0, MAX_URDF_LENGTH)?;
+    check_figures(&format!("{what} origin rpy"), &origin.rpy.0, 4.0 * std::f64::consts::PI)
+}
+
 fn pose_from_urdf(origin: &urdf_rs::Pose) -> Pose {
     let [x, y, z] = origin.xyz.0.map(|v| (v * METRE) as f32);
     let [roll, pitch, yaw] = origin.rpy.0.map(|v| v as f32);
@@ -80,6 +168,19 @@ fn pose_from_urdf(origin: &urdf_rs::Pose) -> Pose {
 }
 
 fn shape_from_urdf(geometry: &urdf_rs::Geometry) -> Result<LinkShape, ModelError> {
+    let sizes: Vec<f64> = match geometry {
+        urdf_rs::Geometry::Box { size } => size.0.to_vec(),
+        urdf_rs::Geometry::Capsule { radius, length } | urdf_rs::Geometry::Cylinder { radius, length } => {
+            vec![*radius, *length]
+        }
+        urdf_rs::Geometry::Sphere { radius } => vec![*radius],
+        urdf_rs::Geometry::Mesh { .. } => vec![],
+    };
+    if let Some(size) = sizes.iter().find(|v| !(**v > 0.0 && **v <= MAX_URDF_LENGTH)) {
+        return Err(ModelError(format!(
+            "collision shape size {size:?} is not a positive length up to {MAX_URDF_LENGTH} m"
+        )));
+    }
     let mm = |v: f64| (v * METRE) as f32;
     Ok(match geometry {
         urdf_rs::Geometry::Box { size } => LinkShape::Cuboid {
@@ -109,11 +210,20 @@ impl ArmModel {
     }
 
     pub fn from_urdf_file(path: &std::path::Path) -> Result<ArmModel, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError(format!("{}: {e}", path.display())))?;
+        let failed = |e: std::io::Error| ModelError(format!("{}: {e}", path.display()));
+        let size = std::fs::metadata(path).map_err(failed)?.len();
+        if size > MAX_URDF_BYTES as u64 {
+            return Err(ModelError(format!(
+                "{}: {size} bytes is larger than {MAX_URDF_BYTES}",
+                path.display()
+            )));
+        }
+        let text = std::fs::read_to_string(path).map_err(failed)?;
         ArmModel::from_urdf_text(&text)
     }
 
     pub fn from_urdf_text(text: &str) -> Result<ArmModel, ModelError> {
+        check_xml_shape(text)?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError(e.to_string()))?;
         ArmModel::from_robot(&robot)
     }
@@ -130,7 +240,10 @@ impl ArmModel {
             let shapes = urdf_link
                 .collision
                 .iter()
-                .map(|c| Ok((pose_from_urdf(&c.origin), shape_from_urdf(&c.geometry)?)))
+                .map(|c| {
+                    check_origin(&format!("link {name:?} collision"), &c.origin)?;
+                    Ok((pose_from_urdf(&c.origin), shape_from_urdf(&c.geometry)?))
+                })
                 .collect::<Result<Vec<_>, ModelError>>()?;
             Ok(LinkModel {
                 name: name.to_string(),
@@ -156,15 +269,26 @@ impl ArmModel {
                     return Err(ModelError(format!("joint {name:?} must follow link {previous:?}")));
                 }
             }
+            check_origin(&format!("joint {name:?}"), &joint.origin)?;
+            check_figures(&format!("joint {name:?} axis"), &joint.axis.xyz.0, 1.0e3)?;
             let axis = Vec3::from_array(joint.axis.xyz.0.map(|v| v as f32));
             if axis.length() < 1e-6 {
                 return Err(ModelError(format!("joint {name:?} has no axis")));
             }
             let (lower, upper) = (joint.limit.lower.to_degrees(), joint.limit.upper.to_degrees());
-            let speed = joint.limit.velocity.to_degrees();
-            if !(lower <= upper && speed > 0.0 && speed.is_finite()) {
+            if !(-360.0 <= lower && lower <= upper && upper <= 360.0) {
                 return Err(ModelError(format!(
-                    "joint {name:?} needs limits lower <= upper and a positive velocity"
+                    "joint {name:?} needs limits -2pi <= lower <= upper <= 2pi"
+                )));
+            }
+            let speed = joint.limit.velocity.to_degrees();
+            let (slowest, fastest) = JOINT_SPEED_RANGE;
+            if !(slowest <= speed && speed <= fastest) {
+                return Err(ModelError(format!(
+                    "joint {name:?} needs a velocity of {:.6} to {:.1} rad/s, got {:?}",
+                    slowest.to_radians(),
+                    fastest.to_radians(),
+                    joint.limit.velocity
                 )));
             }
             joints.push(JointModel {
@@ -180,11 +304,18 @@ impl ArmModel {
         let tool = robot
             .joints
             .iter()
-            .find(|j| j.parent.link == last && j.joint_type == urdf_rs::JointType::Fixed)
-            .map(|j| pose_from_urdf(&j.origin))
-            .unwrap_or(Pose::IDENTITY);
+            .find(|j| j.parent.link == last && j.joint_type == urdf_rs::JointType::Fixed);
+        if let Some(joint) = tool {
+            check_origin("tool joint", &joint.origin)?;
+        }
+        let tool = tool.map_or(Pose::IDENTITY, |j| pose_from_urdf(&j.origin));
         let joints: [JointModel; 5] = joints.try_into().map_err(|_| ModelError("needs five joints".into()))?;
-        Ok(ArmModel { links, joints, tool })
+        let model = ArmModel { links, joints, tool };
+        model
+            .geometry()
+            .validate()
+            .map_err(|reason| ModelError(format!("the chain describes no RV-M1: {reason}")))?;
+        Ok(model)
     }
 
     /// The lengths and ranges of the closed-form transformation. The joint
@@ -275,5 +406,41 @@ mod tests {
             <joint name="waist" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
         assert!(ArmModel::from_urdf_text(text).is_err());
         assert!(ArmModel::from_urdf_text("<robot").is_err());
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_before_parsing() {
+        let depth = 30_000;
+        let text = format!("<robot>{}{}</robot>", "<a>".repeat(depth), "</a>".repeat(depth));
+        let error = ArmModel::from_urdf_text(&text).unwrap_err();
+        assert!(error.0.contains("nest deeper"), "{error}");
+    }
+
+    #[test]
+    fn nesting_count_skips_comments_quotes_and_empty_elements() {
+        let text = format!(
+            "<?xml version=\"1.0\"?><!-- <a><a><a> --><r>{}<x note=\"a>b\"/></r>",
+            "<b/>".repeat(100)
+        );
+        assert_eq!(check_xml_shape(&text), Ok(()));
+        assert!(check_xml_shape(&"<a>".repeat(MAX_URDF_DEPTH + 1)).is_err());
+        assert!(check_xml_shape(&"<a>".repeat(MAX_URDF_DEPTH)).is_ok());
+    }
+
+    #[test]
+    fn non_finite_and_absurd_figures_are_refused() {
+        for (from, to) in [
+            (r#"xyz="0 0 0.3""#, r#"xyz="nan 0 0.3""#),
+            (r#"xyz="0 0 0.3""#, r#"xyz="0 0 inf""#),
+            (r#"xyz="0.25 0 0""#, r#"xyz="1e30 0 0""#),
+            (r#"velocity="1.2566370614359172""#, r#"velocity="1e-300""#),
+            (r#"velocity="1.2566370614359172""#, r#"velocity="NaN""#),
+            (r#"upper="1.7453292519943295""#, r#"upper="1e9""#),
+            (r#"radius="0.035""#, r#"radius="-1""#),
+        ] {
+            assert!(RV_M1_URDF.contains(from), "{from}");
+            let text = RV_M1_URDF.replacen(from, to, 1);
+            assert!(ArmModel::from_urdf_text(&text).is_err(), "accepted {to}");
+        }
     }
 }

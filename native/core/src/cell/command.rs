@@ -5,6 +5,7 @@
 //! numbers may be written `+5`, `.5` or `-90.0` as the real controller's
 //! replies are.
 
+use super::description::MAX_MAGNITUDE;
 use crate::kinematics::Pose;
 use std::fmt;
 
@@ -189,8 +190,11 @@ impl Arguments<'_> {
     fn number(&self, index: usize) -> Result<f64, ParseError> {
         let item = self.items[index];
         match item.parse::<f64>() {
-            Ok(value) if value.is_finite() && !item.is_empty() => Ok(value),
-            _ => error(format!("{}: {item:?} is not a number", self.mnemonic)),
+            Ok(value) if value.abs() <= MAX_MAGNITUDE && !item.is_empty() => Ok(value),
+            _ => error(format!(
+                "{}: {item:?} is not a number within ±{MAX_MAGNITUDE}",
+                self.mnemonic
+            )),
         }
     }
 

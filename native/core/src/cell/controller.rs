@@ -202,7 +202,8 @@ impl Controller {
         }
     }
 
-    fn refuse(&mut self, reason: String) -> Outcome {
+    /// Sets the command error state and says why.
+    pub fn refuse(&mut self, reason: String) -> Outcome {
         self.error = COMMAND_ERROR;
         Outcome {
             reply: String::new(),

@@ -37,13 +37,34 @@ pub use world::{WorkpieceState, STEP};
 const MAX_PATH_POINTS: usize = 50_000;
 /// A tool path records a new point after the tool moved this far (mm).
 const PATH_RESOLUTION: f64 = 2.0;
+/// The longest command line a controller takes (bytes); a longer one is a
+/// command error, and its event keeps only [`COMMAND_SHOWN`] bytes of it.
+pub const MAX_COMMAND_BYTES: usize = 255;
+const COMMAND_SHOWN: usize = 40;
+/// The cell keeps at least this many of the latest events by default.
+pub const DEFAULT_EVENT_LOG: usize = 50_000;
+/// The range of [`CellOptions::event_log`].
+pub const EVENT_LOG_RANGE: (usize, usize) = (100, 10_000_000);
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct CellOptions {
     /// Seed of the readers' fault injection.
     pub seed: u64,
     /// Write every event to this file as a JSON line.
     pub trace: Option<PathBuf>,
+    /// How many of the latest events [`Cell::events`] keeps at least; the
+    /// trace file has them all.
+    pub event_log: usize,
+}
+
+impl Default for CellOptions {
+    fn default() -> Self {
+        CellOptions {
+            seed: 0,
+            trace: None,
+            event_log: DEFAULT_EVENT_LOG,
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -61,6 +82,11 @@ pub enum CellError {
     },
     /// A runtime addition that describes no device.
     BadDevice(String),
+    /// A figure outside its domain, named as in the Prolog error term.
+    Domain {
+        domain: &'static str,
+        reason: String,
+    },
 }
 
 impl fmt::Display for CellError {
@@ -70,7 +96,7 @@ impl fmt::Display for CellError {
             CellError::Model { arm, error } => write!(f, "{arm}: {error}"),
             CellError::Trace(error) => write!(f, "trace file: {error}"),
             CellError::UnknownDevice { kind, name } => write!(f, "no {kind} named {name}"),
-            CellError::BadDevice(reason) => f.write_str(reason),
+            CellError::BadDevice(reason) | CellError::Domain { reason, .. } => f.write_str(reason),
         }
     }
 }
@@ -128,6 +154,9 @@ pub struct Cell {
     arms: Vec<Arm>,
     readers: Vec<Reader>,
     events: Vec<Event>,
+    /// How many events were dropped from the front of `events`.
+    events_dropped: u64,
+    event_log: usize,
     trace: Option<LineWriter<std::fs::File>>,
     next_ticket: u64,
     replies: HashMap<u64, String>,
@@ -135,6 +164,16 @@ pub struct Cell {
 
 impl Cell {
     pub fn open(description: Description, options: &CellOptions) -> Result<Cell, CellError> {
+        let (fewest, most) = EVENT_LOG_RANGE;
+        if !(fewest..=most).contains(&options.event_log) {
+            return Err(CellError::Domain {
+                domain: "cell_event_log",
+                reason: format!(
+                    "the event log keeps {fewest} to {most} events, not {}",
+                    options.event_log
+                ),
+            });
+        }
         let mut models = Vec::with_capacity(description.arms.len());
         for arm in &description.arms {
             let model = match &arm.urdf {
@@ -175,6 +214,8 @@ impl Cell {
             arms,
             readers,
             events: Vec::new(),
+            events_dropped: 0,
+            event_log: options.event_log,
             trace,
             next_ticket: 1,
             replies: HashMap::new(),
@@ -212,8 +253,15 @@ impl Cell {
         self.arms.get(arm).map(|a| &a.controller)
     }
 
+    /// The latest events, oldest first: at least the last
+    /// [`CellOptions::event_log`] of them, fewer only if fewer happened.
     pub fn events(&self) -> &[Event] {
         &self.events
+    }
+
+    /// How many events happened before the first one [`Cell::events`] has.
+    pub fn events_dropped(&self) -> u64 {
+        self.events_dropped
     }
 
     fn record(&mut self, kind: EventKind) {
@@ -226,6 +274,13 @@ impl Cell {
             // available from `events`.
             let _ = writeln!(trace, "{}", event.json_line());
         }
+        // Dropping half a window at a time keeps the log contiguous and the
+        // cost per event constant, however long the cell runs.
+        if self.events.len() >= 2 * self.event_log {
+            let excess = self.events.len() - self.event_log;
+            self.events.drain(..excess);
+            self.events_dropped += excess as u64;
+        }
         self.events.push(event);
     }
 
@@ -237,12 +292,19 @@ impl Cell {
             return Submission::Done(String::new());
         }
         let name = self.arms[arm].name.clone();
-        let outcome = self.arms[arm].controller.execute(text);
+        let outcome = if text.len() > MAX_COMMAND_BYTES {
+            self.arms[arm].controller.refuse(format!(
+                "command of {} bytes is longer than {MAX_COMMAND_BYTES}",
+                text.len()
+            ))
+        } else {
+            self.arms[arm].controller.execute(text)
+        };
         if let Some(reason) = outcome.refusal {
             let code = self.arms[arm].controller.error();
             self.record(EventKind::Refused {
                 arm: name,
-                command: text.to_string(),
+                command: shown_command(text),
                 code,
                 reason,
             });
@@ -466,6 +528,15 @@ impl Cell {
     }
 
     pub fn set_conveyor_speed(&mut self, name: &str, speed: f64) -> Result<(), CellError> {
+        if !(speed.abs() <= description::MAX_MAGNITUDE) {
+            return Err(CellError::Domain {
+                domain: "conveyor_speed",
+                reason: format!(
+                    "a belt speed is a finite number of mm/s within ±{}",
+                    description::MAX_MAGNITUDE
+                ),
+            });
+        }
         if self.world.set_conveyor_speed(name, speed) {
             Ok(())
         } else {
@@ -493,6 +564,19 @@ impl Cell {
     pub fn timeline_svg(&self) -> String {
         svg::timeline(&self.arm_names(), &self.events, self.time())
     }
+}
+
+/// A command as an event keeps it: whole if it is a command line at all,
+/// else its start, cut at a character boundary.
+fn shown_command(text: &str) -> String {
+    if text.len() <= MAX_COMMAND_BYTES {
+        return text.to_string();
+    }
+    let mut end = COMMAND_SHOWN;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}...", &text[..end])
 }
 
 impl Drop for Cell {
@@ -630,11 +714,52 @@ mod tests {
     }
 
     #[test]
+    fn overlong_commands_are_a_command_error_kept_short() {
+        let mut c = cell(TWO_ARMS);
+        let long = format!("MP 100,0,300{}", " ".repeat(1_000_000));
+        assert_eq!(c.run_command(0, &long), "");
+        assert_eq!(c.run_command(0, "ER"), "2");
+        let refused = c.events().iter().find_map(|e| match &e.kind {
+            EventKind::Refused { command, .. } => Some(command.clone()),
+            _ => None,
+        });
+        assert!(refused.is_some_and(|command| command.len() <= COMMAND_SHOWN + 3));
+    }
+
+    #[test]
+    fn the_event_log_stays_bounded_and_counts_what_it_dropped() {
+        let options = CellOptions {
+            event_log: 100,
+            ..CellOptions::default()
+        };
+        let mut c = Cell::open(Description::parse(TWO_ARMS).unwrap(), &options).unwrap();
+        for _ in 0..1_000 {
+            c.run_command(0, "WH");
+        }
+        assert!(c.events().len() >= 100 && c.events().len() <= 200);
+        assert_eq!(c.events_dropped() + c.events().len() as u64, 1_000);
+        let too_small = CellOptions {
+            event_log: 1,
+            ..CellOptions::default()
+        };
+        assert!(Cell::open(Description::parse(TWO_ARMS).unwrap(), &too_small).is_err());
+    }
+
+    #[test]
+    fn conveyor_speeds_must_be_finite_and_bounded() {
+        let mut c = cell("conveyor belt 0 0 1000 0 100 80 50");
+        assert!(c.set_conveyor_speed("belt", f64::NAN).is_err());
+        assert!(c.set_conveyor_speed("belt", 1.0e300).is_err());
+        assert!(c.set_conveyor_speed("belt", -20.0).is_ok());
+        assert_eq!(c.conveyor_speed("belt").unwrap(), -20.0);
+    }
+
+    #[test]
     fn trace_has_one_json_line_per_event() {
         let path = std::env::temp_dir().join(format!("proloop-trace-{}.jsonl", std::process::id()));
         let options = CellOptions {
-            seed: 0,
             trace: Some(path.clone()),
+            ..CellOptions::default()
         };
         let mut c = Cell::open(Description::parse(TWO_ARMS).unwrap(), &options).unwrap();
         c.run_command(0, "MJ 10,0,0,0,0");

@@ -28,8 +28,31 @@ use std::time::{Duration, Instant};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeMode {
     Fast,
-    /// Simulated seconds per wall second.
+    /// Simulated seconds per wall second, within [`REALTIME_FACTORS`].
     Realtime(f64),
+}
+
+/// The paces `Realtime` accepts: a thousandth of real time up to a
+/// million times faster. Slower would stall a program for days per
+/// simulated second; faster is what `Fast` is for.
+pub const REALTIME_FACTORS: (f64, f64) = (1.0e-3, 1.0e6);
+
+/// The longest single wait (simulated seconds): about eleven days.
+pub const MAX_WAIT: f64 = 1.0e6;
+
+impl TimeMode {
+    /// `Realtime(factor)` if the factor lies within [`REALTIME_FACTORS`].
+    pub fn realtime(factor: f64) -> Result<TimeMode, CellError> {
+        let (slowest, fastest) = REALTIME_FACTORS;
+        if slowest <= factor && factor <= fastest {
+            Ok(TimeMode::Realtime(factor))
+        } else {
+            Err(CellError::Domain {
+                domain: "cell_mode",
+                reason: format!("realtime factor must lie in {slowest}..{fastest}, not {factor:?}"),
+            })
+        }
+    }
 }
 
 /// Why a wait ended without its answer.
@@ -202,14 +225,16 @@ impl SharedCell {
         let State { cell, pacing, .. } = &mut *state;
         let cell = cell.as_mut().ok_or(WaitError::Closed)?;
         if let TimeMode::Realtime(factor) = self.mode {
-            let due =
-                pacing.wall + Duration::from_secs_f64(((cell.time() + STEP - pacing.simulated) / factor).max(0.0));
-            if now < due {
+            // Seconds until the next step is due; negative when late. Kept in
+            // floating point: a slow pace must not overflow an Instant.
+            let due = (cell.time() + STEP - pacing.simulated) / factor;
+            let early = due - now.duration_since(pacing.wall).as_secs_f64();
+            if early > 0.0 {
                 drop(state);
-                std::thread::sleep((due - now).min(MAX_SLEEP));
+                std::thread::sleep(Duration::from_secs_f64(early.min(MAX_SLEEP.as_secs_f64())));
                 return Ok(());
             }
-            if now - due > MAX_LAG {
+            if -early > MAX_LAG.as_secs_f64() {
                 *pacing = Pacing {
                     wall: now,
                     simulated: cell.time(),
@@ -297,6 +322,12 @@ impl SharedCell {
     }
 
     fn run_wait(&self, driver: u64, seconds: f64, keep_waiting: &mut dyn FnMut() -> bool) -> Result<(), WaitError> {
+        if !(0.0..=MAX_WAIT).contains(&seconds) {
+            return Err(WaitError::Cell(CellError::Domain {
+                domain: "cell_wait",
+                reason: format!("a wait lasts 0 to {MAX_WAIT} simulated seconds, not {seconds:?}"),
+            }));
+        }
         let until = {
             let mut state = self.lock();
             let until = state.cell.as_ref().ok_or(WaitError::Closed)?.time() + seconds - STEP / 2.0;
@@ -412,6 +443,38 @@ mod tests {
     #[test]
     fn realtime_and_fast_give_the_same_events() {
         assert_eq!(event_names(TimeMode::Fast), event_names(TimeMode::Realtime(20.0)));
+    }
+
+    #[test]
+    fn realtime_factors_outside_the_range_are_refused() {
+        assert!(TimeMode::realtime(1.0).is_ok());
+        for factor in [1.0e-300, 0.0, -1.0, f64::NAN, f64::INFINITY, 1.0e7] {
+            assert!(TimeMode::realtime(factor).is_err(), "{factor}");
+        }
+    }
+
+    #[test]
+    fn a_pace_too_slow_to_step_still_sleeps_and_stops() {
+        let cell = shared(TimeMode::Realtime(1.0e-300));
+        let mut polls = 0;
+        let result = cell.command(0, 0, "MJ 1,0,0,0,0", &mut || {
+            polls += 1;
+            polls < 3
+        });
+        assert!(matches!(result, Err(WaitError::Interrupted)));
+        assert!(cell.with(|c| c.time()).unwrap() == 0.0);
+    }
+
+    #[test]
+    fn waits_must_be_finite_and_bounded() {
+        let cell = shared(TimeMode::Fast);
+        for seconds in [-1.0, f64::NAN, f64::INFINITY, MAX_WAIT * 2.0] {
+            assert!(
+                matches!(cell.wait(0, seconds, &mut || true), Err(WaitError::Cell(_))),
+                "{seconds}"
+            );
+        }
+        assert!(cell.wait(0, 0.05, &mut || true).is_ok());
     }
 
     #[test]

@@ -57,19 +57,15 @@ pub fn backward(geometry: &Geometry, pose: &Pose) -> Solutions {
     let mut solutions = Solutions::empty();
     let azimuth = pose.y.atan2(pose.x).to_degrees();
     let radial = (pose.x * pose.x + pose.y * pose.y).sqrt();
-    let (sin_pitch, cos_pitch) = pose.pitch.to_radians().sin_cos();
+    // Pitch and roll are reduced first so that huge angles stay exact.
+    let (pitch, roll) = (normalize_degrees(pose.pitch), normalize_degrees(pose.roll));
+    let (sin_pitch, cos_pitch) = pitch.to_radians().sin_cos();
     // Facing the target, the plane pitch is the pose pitch; reaching over the
     // top the tool direction is mirrored in the arm plane (same sine, negated
     // cosine) and the hand rolls half a turn (see `forward`).
     let facings = [
-        (azimuth, radial, pose.pitch, cos_pitch, pose.roll),
-        (
-            azimuth + 180.0,
-            -radial,
-            180.0 - pose.pitch,
-            -cos_pitch,
-            pose.roll - 180.0,
-        ),
+        (azimuth, radial, pitch, cos_pitch, roll),
+        (azimuth + 180.0, -radial, 180.0 - pitch, -cos_pitch, roll - 180.0),
     ];
     for (waist, reach, plane_pitch, cos_plane_pitch, roll) in facings {
         let waist = normalize_degrees(waist);
@@ -238,6 +234,19 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 19_000);
+    }
+
+    #[test]
+    fn huge_pitch_and_roll_reach_the_pose_of_their_remainder() {
+        let geometry = Geometry::default();
+        let plain = Pose::new(300.0, 50.0, 200.0, -80.0, 10.0);
+        let huge = Pose::new(300.0, 50.0, 200.0, 1.0e17, 360.0e12 + 10.0);
+        let solutions = backward(&geometry, &huge);
+        assert_eq!(solutions, backward(&geometry, &plain));
+        for solution in solutions.as_slice() {
+            assert!(pose_gap(&forward(&geometry, solution), &plain) < 1e-6);
+        }
+        assert!(!solutions.is_empty());
     }
 
     #[test]

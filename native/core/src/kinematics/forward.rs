@@ -9,8 +9,11 @@ use super::{normalize_degrees, Geometry, Joints, Pose};
 /// the base axis, so the same physical tool direction has one pose whichever
 /// way the arm reaches it; the roll then turns by 180°.
 pub fn forward(geometry: &Geometry, joints: &Joints) -> Pose {
-    let [waist, shoulder, elbow, pitch, _] = joints.0.map(f64::to_radians);
-    let roll = joints.0[4];
+    // Reducing first keeps huge angles exact: 1e20° in radians has lost
+    // every digit that says where on the circle it is.
+    let angles = joints.0.map(normalize_degrees);
+    let [waist, shoulder, elbow, pitch, _] = angles.map(f64::to_radians);
+    let roll = angles[4];
     let forearm_angle = shoulder + elbow;
     let tool_angle = forearm_angle + pitch;
     let hand = geometry.hand_length();
@@ -70,5 +73,15 @@ mod tests {
         assert!(close(pose.z, 300.0 - 160.0 - 179.0));
         assert!(close(pose.pitch, -90.0));
         assert!(close(pose.roll, 30.0));
+    }
+
+    #[test]
+    fn huge_angles_turn_as_their_remainder() {
+        let geometry = Geometry::default();
+        let huge = forward(&geometry, &Joints([0.0, 0.0, 0.0, 0.0, 1.0e20]));
+        assert!(close(huge.roll, -80.0));
+        let wound = forward(&geometry, &Joints([360.0e12 + 30.0, 0.0, -90.0, 0.0, 0.0]));
+        let plain = forward(&geometry, &Joints([30.0, 0.0, -90.0, 0.0, 0.0]));
+        assert!(close(wound.x, plain.x) && close(wound.y, plain.y));
     }
 }

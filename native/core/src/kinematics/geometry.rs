@@ -5,6 +5,10 @@ use std::fmt;
 /// Joint names in the order of [`super::Joints`].
 pub const JOINT_NAMES: [&str; 5] = ["waist", "shoulder", "elbow", "pitch", "roll"];
 
+/// No length of an arm may be longer (mm): a kilometre is no robot arm,
+/// and longer links would turn reachable poses into rounding noise.
+pub const MAX_LENGTH: f64 = 1.0e6;
+
 /// The closed interval of angles (degrees) a joint may take.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointRange {
@@ -69,7 +73,8 @@ impl Default for Geometry {
 /// Why a geometry was refused.
 #[derive(Clone, Debug, PartialEq)]
 pub enum GeometryError {
-    /// A length that must be positive (or, for the tool, not negative) is not.
+    /// A length that must be positive (or, for the tool, not negative) is
+    /// not, or it exceeds [`MAX_LENGTH`].
     BadLength { name: &'static str, value: f64 },
     /// A joint range whose lower bound exceeds its upper bound or that is not
     /// inside −360°..360°.
@@ -84,7 +89,7 @@ impl fmt::Display for GeometryError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GeometryError::BadLength { name, value } => {
-                write!(f, "{name} must be a positive length in mm, got {value}")
+                write!(f, "{name} must be a length in mm up to {MAX_LENGTH}, got {value:?}")
             }
             GeometryError::BadRange { joint, lower, upper } => write!(
                 f,
@@ -105,7 +110,7 @@ impl Geometry {
             ("forearm", self.forearm),
         ];
         for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
+            if !(value > 0.0 && value <= MAX_LENGTH) {
                 return Err(GeometryError::BadLength { name, value });
             }
         }
@@ -114,7 +119,7 @@ impl Geometry {
             ("tool_length", self.tool_length),
         ];
         for (name, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
+            if !(value >= 0.0 && value <= MAX_LENGTH) {
                 return Err(GeometryError::BadLength { name, value });
             }
         }
@@ -171,6 +176,18 @@ mod tests {
                 value: -1.0
             })
         );
+    }
+
+    #[test]
+    fn kilometre_links_are_refused() {
+        let geometry = Geometry {
+            upper_arm: 2.0e6,
+            ..Geometry::default()
+        };
+        assert!(matches!(
+            geometry.validate(),
+            Err(GeometryError::BadLength { name: "upper_arm", .. })
+        ));
     }
 
     #[test]

@@ -15,7 +15,7 @@ mod geometry;
 
 pub use backward::{backward, backward_batch, Solutions, PARALLEL_BATCH_THRESHOLD};
 pub use forward::forward;
-pub use geometry::{Geometry, GeometryError, JointRange, JOINT_NAMES};
+pub use geometry::{Geometry, GeometryError, JointRange, JOINT_NAMES, MAX_LENGTH};
 
 /// Joint angles in degrees: waist, shoulder, elbow, wrist pitch, wrist roll.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,16 +38,29 @@ impl Pose {
 }
 
 /// Maps an angle in degrees into (-180, 180].
+///
+/// The reduction is exact for every finite angle: the floating-point
+/// remainder rounds nothing, and the one shift by 360 that may follow is
+/// exact too (both operands lie within a factor of two of each other). So
+/// 10^20 degrees is exactly -80 degrees, as it is in integer arithmetic.
 pub fn normalize_degrees(angle: f64) -> f64 {
     if angle > -180.0 && angle <= 180.0 {
         return angle; // nearly every angle already is: spare the division
     }
-    let wrapped = angle - 360.0 * ((angle + 180.0) / 360.0).floor();
-    if wrapped <= -180.0 {
+    let wrapped = angle % 360.0;
+    if wrapped > 180.0 {
+        wrapped - 360.0
+    } else if wrapped <= -180.0 {
         wrapped + 360.0
     } else {
         wrapped
     }
+}
+
+/// The index of the first value that is NaN or infinite, if any: such a
+/// value describes no angle or position, and would make every result NaN.
+pub fn first_non_finite(values: &[f64]) -> Option<usize> {
+    values.iter().position(|value| !value.is_finite())
 }
 
 #[cfg(test)]
@@ -62,5 +75,24 @@ mod tests {
         assert_eq!(normalize_degrees(-190.0), 170.0);
         assert_eq!(normalize_degrees(720.0 + 45.0), 45.0);
         assert_eq!(normalize_degrees(0.0), 0.0);
+    }
+
+    #[test]
+    fn normalize_reduces_huge_angles_exactly() {
+        // 10^20 = 2^20 * 5^20 is a float exactly; 10^20 mod 360 = 280.
+        assert_eq!(normalize_degrees(1.0e20), -80.0);
+        assert_eq!(normalize_degrees(-1.0e20), 80.0);
+        // 10^17 mod 360 = 280 as well (10^n mod 45 = 10, mod 8 = 0).
+        assert_eq!(normalize_degrees(1.0e17), -80.0);
+        assert_eq!(normalize_degrees(f64::MAX), normalize_degrees(f64::MAX % 360.0));
+        assert_eq!(normalize_degrees(540.0), 180.0);
+        assert_eq!(normalize_degrees(-540.0), 180.0);
+    }
+
+    #[test]
+    fn non_finite_values_are_found() {
+        assert_eq!(super::first_non_finite(&[0.0, 1.0e308]), None);
+        assert_eq!(super::first_non_finite(&[0.0, f64::NAN]), Some(1));
+        assert_eq!(super::first_non_finite(&[f64::NEG_INFINITY]), Some(0));
     }
 }
