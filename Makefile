@@ -1,7 +1,7 @@
 # PROLoop build.
 #
 # Pack protocol (run by pack_install/1): all, check, install.
-# User targets: demo, test, bench, examples, clean.
+# User targets: demo, test, bench, examples, fuzz, clean.
 #
 # SWIPL, SWIARCH, PACKSODIR and SOEXT come from the environment when the
 # pack is built by SWI-Prolog; the defaults suit a checkout.
@@ -28,7 +28,7 @@ BENCHES   := $(sort $(wildcard bench/*.pl))
 
 .PHONY: all check install deps native demo demo-run test test-run \
         test-cargo test-prolog test-make test-pack bench bench-run examples \
-        examples-run clean
+        examples-run fuzz fuzz-run clean
 
 all: native
 
@@ -104,6 +104,15 @@ examples: deps
 
 examples-run: all
 	@for e in examples/*.pl; do echo "== $$e"; $(PLRUN) $$e || exit 1; done
+
+# The property tests of `make test` with many more cases (PROLOOP_FUZZ_CASES).
+FUZZ_CASES ?= 20000
+fuzz: deps
+	@$(MAKE) --no-print-directory fuzz-run
+
+fuzz-run: all
+	PROLOOP_FUZZ_CASES=$(FUZZ_CASES) $(CARGO) test --release --locked -p proloop-core --test properties
+	PROLOOP_FUZZ_CASES=$(FUZZ_CASES) $(PLRUN) test/run.pl -- test/test_fuzz.pl
 
 clean:
 	rm -rf lib out
