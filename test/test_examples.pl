@@ -3,13 +3,22 @@
 */
 :- module(test_examples, []).
 :- use_module(library(plunit)).
+:- use_module(library(aggregate)).
+:- use_module(library(apply)).
+:- use_module(library(lists)).
+:- use_module(library(pairs)).
 :- use_module(library(process)).
 :- use_module(library(readutil)).
+:- use_module(library(sgml)).
+:- use_module(library(proloop/gantt)).
 
-example_output(Example, Status, Output) :-
+checkout(Top) :-
     module_property(test_examples, file(Here)),
     file_directory_name(Here, TestDir),
-    file_directory_name(TestDir, Top),
+    file_directory_name(TestDir, Top).
+
+example_output(Example, Status, Output) :-
+    checkout(Top),
     directory_file_path(Top, prolog, Library),
     format(atom(LibraryAlias), 'library=~w', [Library]),
     directory_file_path(Top, examples, ExampleDir),
@@ -43,8 +52,74 @@ test(two_robots_shared_space) :-
                      "buffer held by one robot at a time: yes",
                      "robot_1 8, robot_2 8"]).
 
+%   example_definitions(+Example, +Module): the clauses of Example in
+%   Module, with the libraries it uses.  Its other directives only
+%   prepare running it, and loading it as a file would run it.
+
+example_definitions(Example, Module) :-
+    checkout(Top),
+    atomic_list_concat([Top, examples, Example], /, File),
+    setup_call_cleanup(
+        open(File, read, In),
+        load_terms(In, Module),
+        close(In)).
+
+load_terms(In, Module) :-
+    read_term(In, Term, [module(Module)]),
+    (   Term == end_of_file
+    ->  true
+    ;   Term = (:- use_module(Library))
+    ->  Module:use_module(Library),
+        load_terms(In, Module)
+    ;   Term = (:- _)
+    ->  load_terms(In, Module)
+    ;   assertz(Module:Term),
+        load_terms(In, Module)
+    ).
+
+schedule_example_files(Top, Svgs, Allocation) :-
+    findall(Job-File,
+            ( member(Job, [palletising, assembly, inspection]),
+              between(2, 5, P),
+              format(atom(File), '~w/out/examples/~w_~d.svg', [Top, Job, P]) ),
+            Svgs),
+    format(atom(Allocation), '~w/out/examples/assembly_3.pl', [Top]).
+
+remove_file(File) :-
+    (   exists_file(File)
+    ->  delete_file(File)
+    ;   true
+    ).
+
+%   The charts and the allocation are checked as files, written by this
+%   run: every SVG is well-formed with a box per task of its job, and the
+%   allocation reads back and gives, for the assembly's own problem, the
+%   length the program reports.
 test(schedule_examples) :-
-    runs_and_prints('schedule_examples.pl', ["Wrote"]).
+    checkout(Top),
+    schedule_example_files(Top, Svgs, AllocationFile),
+    pairs_values(Svgs, SvgFiles),
+    maplist(remove_file, [AllocationFile|SvgFiles]),
+    example_output('schedule_examples.pl', Status, Output),
+    assertion(Status == 0),
+    example_definitions('schedule_examples.pl', schedule_examples),
+    forall(member(Job-Svg, Svgs),
+           ( schedule_examples:job_problem(Job, problem(Tasks, _)),
+             length(Tasks, NT),
+             load_xml(Svg, [element(svg, _, Content)], [max_errors(0)]),
+             aggregate_all(count, ( member(element(rect, _, Box), Content),
+                                    memberchk(element(title, _, _), Box) ),
+                           Boxes),
+             assertion(Boxes == NT) )),
+    read_allocation(AllocationFile, Allocation),
+    schedule_examples:job_problem(assembly, Assembly),
+    check_allocation(Assembly, Allocation, schedule(Length, _, _, Slots)),
+    Assembly = problem(AssemblyTasks, _),
+    length(AssemblyTasks, NA),
+    assertion(length(Slots, NA)),
+    forall(member(slot(_, P, _, _), Slots), assertion(between(1, 3, P))),
+    format(string(Reported), "checked back, it gives length ~d.", [Length]),
+    assertion(sub_string(Output, _, _, _, Reported)).
 
 test(simple_cell) :-
     runs_and_prints('simple_cell.pl',

@@ -3,6 +3,7 @@
 :- use_module(lib/text_files).
 :- use_module(library(lists)).
 :- use_module(library(readutil)).
+:- use_module(library(sgml)).
 :- use_module(library(proloop/schedule)).
 :- use_module(library(proloop/gantt)).
 
@@ -23,6 +24,25 @@ with_tmp_file(Ext, Path, Goal) :-
         tmp_file_stream(Path, Out, [extension(Ext)]),
         ( close(Out), Goal ),
         ( exists_file(Path) -> delete_file(Path) ; true )).
+
+%   svg_text(+Schedule, -Svg) writes Schedule as SVG and checks that the
+%   file is well-formed XML with an svg root.
+
+svg_text(Schedule, Svg) :-
+    with_tmp_file(svg, File,
+                  ( gantt_svg(Schedule, File),
+                    load_xml(File, [element(svg, _, _)], [max_errors(0)]),
+                    read_file_to_string(File, Svg, []) )).
+
+%   A chart costs in proportion to its width, not to the schedule's
+%   length: an inference limit, not a clock, bounds these goals.
+
+bounded(Goal) :-
+    call_with_inference_limit(Goal, 10_000_000, Result),
+    Result \== inference_limit_exceeded.
+
+chart_text(Schedule, Options, Text) :-
+    bounded(with_output_to(string(Text), gantt(Schedule, Options))).
 
 
 :- begin_tests(gantt).
@@ -90,6 +110,93 @@ test(svg) :-
     contains(Svg, "</svg>"),
     forall(member(N, ["a", "b", "c", "d"]),
            ( format(string(Title), "<title>~w: ", [N]), contains(Svg, Title) )).
+
+test(empty_schedule) :-
+    schedule(problem([], []), 2, S, []),
+    with_output_to(string(Text), gantt(S)),
+    contains(Text, "Length 0 (optimal, lower bound 0)"),
+    contains(Text, "No tasks"),
+    svg_text(S, Svg),
+    contains(Svg, "No tasks").
+
+test(huge_length) :-
+    L is 10^30,
+    S = schedule(L, L, optimal, [slot(a, 1, 0, L)]),
+    chart_text(S, [width(60)], Text),
+    split_string(Text, "\n", "", [_, Row, _, Labels|_]),
+    contains(Row, "|a"),
+    contains(Row, "idle 0"),
+    sub_string(Labels, _, _, 0, "1000000000000000000000000000000"),
+    bounded(svg_text(S, Svg)),
+    contains(Svg, "<title>a: 0-1000000000000000000000000000000</title>").
+
+%   Beyond the range of floats the chart still places every slot.
+test(length_beyond_floats) :-
+    L is 10^400,
+    H is L // 2,
+    S = schedule(L, L, optimal, [slot(a, 1, 0, H), slot(b, 1, H, L)]),
+    chart_text(S, [width(60)], Text),
+    contains(Text, "|a"),
+    contains(Text, "|b"),
+    bounded(svg_text(S, _)).
+
+bad_slot(slot(a, 0, 0, 2)).             % processor 0
+bad_slot(slot(a, 1, 5, 2)).             % start after end
+bad_slot(slot(a, 1, -3, 2)).            % negative start
+bad_slot(slot(a, 1, 0, 3)).             % ends after the schedule
+bad_slot(slot(a, 1025, 0, 2)).          % beyond max_processors/1
+
+test(bad_slot_chart, [forall(bad_slot(Slot)), error(domain_error(slot, Slot))]) :-
+    gantt(schedule(2, 2, optimal, [Slot]), [width(40)]).
+
+test(bad_slot_svg, [forall(bad_slot(Slot)), error(domain_error(slot, Slot))]) :-
+    with_tmp_file(svg, File, gantt_svg(schedule(2, 2, optimal, [Slot]), File)).
+
+test(bad_slot_allocation, [forall(bad_slot(Slot)), error(domain_error(slot, Slot))]) :-
+    with_tmp_file(pl, File, write_allocation(schedule(2, 2, optimal, [Slot]), File)).
+
+test(slot_message) :-
+    catch(( gantt(schedule(2, 2, optimal, [slot(a, 1, 5, 2)])), E = no_error ), E, true),
+    phrase(prolog:translate_message(E), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)),
+    contains(Text, "0 =< Start =< End"),
+    contains(Text, "slot(a,1,5,2)").
+
+test(overlapping_slots,
+     [error(domain_error(disjoint_slots, [slot(a, 1, 0, 2), slot(b, 1, 1, 3)]))]) :-
+    gantt(schedule(3, 3, optimal, [slot(b, 1, 1, 3), slot(a, 1, 0, 2)]), [width(40)]).
+
+test(zero_time_slot_inside_another) :-
+    S = schedule(4, 4, optimal, [slot(a, 1, 0, 4), slot(z, 1, 2, 2)]),
+    chart_text(S, [width(40)], Text),
+    contains(Text, "idle 0").
+
+test(fractional_start, [error(type_error(integer, 0.5))]) :-
+    gantt(schedule(2, 2, optimal, [slot(a, 1, 0.5, 2)])).
+
+test(partial_slot, [error(instantiation_error)]) :-
+    gantt(schedule(2, 2, optimal, [slot(a, 1, _, 2)])).
+
+test(unbound_length, [error(instantiation_error)]) :-
+    gantt(schedule(_, 0, optimal, [])).
+
+test(negative_length, [error(type_error(nonneg, -5))]) :-
+    gantt(schedule(-5, 0, optimal, [])).
+
+test(bad_status, [error(domain_error(schedule_status, done))]) :-
+    gantt(schedule(2, 2, done, [slot(a, 1, 0, 2)])).
+
+test(absurd_processors, [error(domain_error(between(1, 1024), P))]) :-
+    P is 10^30,
+    gantt(schedule(2, 2, optimal, [slot(a, 1, 0, 2)]), [processors(P)]).
+
+test(absurd_width, [error(domain_error(between(1, 1000), W))]) :-
+    W is 10^30,
+    gantt(schedule(2, 2, optimal, [slot(a, 1, 0, 2)]), [width(W)]).
+
+test(svg_names_escaped) :-
+    svg_text(schedule(2, 2, optimal, [slot('a<b&c', 1, 0, 2)]), Svg),
+    contains(Svg, "<title>a&lt;b&amp;c: 0-2</title>").
 
 test(svg_row_names) :-
     S = schedule(4, 4, optimal, [slot(x, 1, 0, 4), slot(y, 2, 0, 2)]),
@@ -164,7 +271,51 @@ test(deadlock) :-
 
 test(read_error) :-
     with_lines_file(["at(a, 1).", "at(b, x)."], File,
-               catch(read_allocation(File, _), E, true)),
+               catch(( read_allocation(File, _), E = no_error ), E, true)),
     E = error(syntax_error(allocation(at(b, x))), file(_, 2, _, _)).
+
+test(read_absurd_processor) :-
+    with_lines_file(["at(a, 1).", "", "at(b, 1000000000000000000000000000000)."], File,
+                    catch(( read_allocation(File, _), E = no_error ), E, true)),
+    P is 10^30,
+    E = error(syntax_error(allocation(at(b, P))), file(Path, 3, _, _)),
+    Path == File.
+
+%   The file is UTF-8 whatever the default encoding of the process.
+test(read_utf8_names, [Allocation == [at('Greifer_ä', 1)]]) :-
+    S = schedule(2, 2, optimal, [slot('Greifer_ä', 1, 0, 2)]),
+    with_tmp_file(pl, File,
+                  ( write_allocation(S, File),
+                    current_prolog_flag(encoding, Encoding),
+                    setup_call_cleanup(
+                        set_prolog_flag(encoding, iso_latin_1),
+                        read_allocation(File, Allocation),
+                        set_prolog_flag(encoding, Encoding)) )).
+
+test(empty_allocation) :-
+    schedule(problem([], []), 2, S, []),
+    with_tmp_file(pl, File,
+                  ( write_allocation(S, File),
+                    read_allocation(File, Allocation) )),
+    Allocation == [],
+    check_allocation(problem([], []), Allocation, S2),
+    S2 == schedule(0, 0, optimal, []).
+
+test(absurd_allocated_processor, [error(type_error(allocation, at(a, P)))]) :-
+    P is 10^30,
+    small(Problem),
+    check_allocation(Problem, [at(a, P), at(b, 1), at(c, 1), at(d, 1)], _).
+
+test(unbound_allocation, [error(instantiation_error)]) :-
+    small(P),
+    check_allocation(P, [_, at(b, 1), at(c, 1), at(d, 1)], _).
+
+test(unbound_allocated_task, [error(instantiation_error)]) :-
+    small(P),
+    check_allocation(P, [at(_, 1), at(b, 1), at(c, 1), at(d, 1)], _).
+
+test(unbound_allocated_processor, [error(instantiation_error)]) :-
+    small(P),
+    check_allocation(P, [at(a, _), at(b, 1), at(c, 1), at(d, 1)], _).
 
 :- end_tests(allocation).

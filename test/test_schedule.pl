@@ -98,7 +98,67 @@ test(never_above_optimum) :-
 test(bad_processors, [error(type_error(positive_integer, 0))]) :-
     schedule_lower_bound(problem([], []), 0, _).
 
+test(absurd_processors, [error(domain_error(between(1, 1024), P))]) :-
+    P is 10^30,
+    schedule_lower_bound(problem([task(a, 1)], []), P, _).
+
 :- end_tests(lower_bound).
+
+:- begin_tests(edge_of_domain).
+
+test(max_processors, [Max == 1024]) :-
+    max_processors(Max).
+
+test(absurd_processors, [error(domain_error(between(1, 1024), P))]) :-
+    P is 10^30,
+    schedule(problem([task(a, 1)], []), P, _, []).
+
+test(most_processors) :-
+    Problem = problem([task(a, 2), task(b, 3)], []),
+    schedule(Problem, 1024, S, []),
+    valid_schedule(Problem, 1024, S),
+    S = schedule(3, 3, optimal, _).
+
+test(one_processor_too_many, [error(domain_error(between(1, 1024), 1025))]) :-
+    schedule(problem([task(a, 1)], []), 1025, _, []).
+
+test(unbound_priority, [error(instantiation_error)]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [algorithm(list(_))]).
+
+test(unbound_time_limit, [error(instantiation_error)]) :-
+    schedule(problem([task(a, 1)], []), 1, _, [time_limit(_)]).
+
+test(not_a_number_time_limit, [error(domain_error(time_limit, NaN))]) :-
+    NaN is nan,
+    schedule(problem([task(a, 1)], []), 1, _, [time_limit(NaN)]).
+
+test(time_limit_beyond_floats, [S = schedule(1, 1, optimal, _)]) :-
+    Limit is 10^400,
+    schedule(problem([task(a, 1)], []), 1, S, [time_limit(Limit)]).
+
+%   Task times beyond the range of floats schedule exactly.
+test(times_beyond_floats, forall(( algorithms(As), member(A, As) ))) :-
+    T is 10^400,
+    Problem = problem([task(a, T), task(b, 3), task(c, T)], [prec(a, b)]),
+    schedule(Problem, 2, S, [algorithm(A)]),
+    valid_schedule(Problem, 2, S),
+    S = schedule(L, _, _, _),
+    L =:= T + 3.
+
+%   Deadline propagation refutes lengths at doubling steps: with task
+%   times a million times those of robot.stg the gap to the list
+%   schedule is a million times wider, and trying it unit by unit would
+%   go on long after the time limit.  The bound is on inferences.
+test(propagation_respects_time_limit) :-
+    stg('robot.stg', problem(Tasks0, Precs)),
+    findall(task(N, T), ( member(task(N, T0), Tasks0), T is T0 * 1_000_000 ), Tasks),
+    call_with_inference_limit(
+        schedule(problem(Tasks, Precs), 4, S, [time_limit(0)]),
+        50_000_000, Result),
+    Result \== inference_limit_exceeded,
+    valid_schedule(problem(Tasks, Precs), 4, S).
+
+:- end_tests(edge_of_domain).
 
 :- begin_tests(valid_schedules).
 

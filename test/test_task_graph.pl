@@ -1,6 +1,7 @@
 :- module(test_task_graph, []).
 :- use_module(library(plunit)).
 :- use_module(lib/text_files).
+:- use_module(library(filesex)).
 :- use_module(library(lists)).
 :- use_module(library(proloop/task_graph)).
 
@@ -23,7 +24,7 @@ error_text(Error, Text) :-
 
 stg_error(Lines, Line, Reason, Text) :-
     with_lines_file(Lines, Path,
-              catch(read_stg(Path, _), E, true)),
+              catch(( read_stg(Path, _), E = no_error ), E, true)),
     E = error(syntax_error(task_graph(Reason)), file(File, Line, _, _)),
     File == Path,
     error_text(E, Text).
@@ -79,14 +80,55 @@ test(dummy_time) :-
 test(empty) :-
     stg_error([ "# nothing" ], 1, empty_file, _).
 
+%   Predecessors have smaller ids, so a cycle cannot be written: the
+%   first predecessor that breaks the rule is the error.
 test(cycle) :-
-    with_lines_file([ "3", "0 0 0", "1 5 2 0 3", "2 3 1 1", "3 2 1 2", "4 0 1 3" ],
-              Path, catch(read_stg(Path, _), E, true)),
-    E = error(domain_error(acyclic_precedence, Cycle), _),
-    Cycle = [First|_],
-    last(Cycle, First),
-    msort(Cycle, Sorted),
-    memberchk(Sorted, [[1, 1, 2, 3], [1, 2, 2, 3], [1, 2, 3, 3]]).
+    stg_error([ "3", "0 0 0", "1 5 2 0 3", "2 3 1 1", "3 2 1 2", "4 0 1 3" ], 3,
+              later_predecessor(1, 3), Text),
+    contains(Text, "does not come before").
+
+test(later_predecessor) :-
+    stg_error([ "3", "0 0 0", "1 5 1 0", "2 3 1 3", "3 2 1 0", "4 0 2 1 2" ], 4,
+              later_predecessor(2, 3), _).
+
+test(duplicate_predecessor) :-
+    stg_error([ "2", "0 0 0", "1 5 1 0", "2 3 2 1 1", "3 0 1 2" ], 4,
+              duplicate_predecessor(1), _).
+
+%   Prolog number syntax is not the format's: only decimal digits.
+test(prolog_number_syntax, forall(member(Field, ["0x10", "0'a", "1_000", "+5", "5.0", "1e3"]))) :-
+    format(string(Line), "1 ~w 1 0", [Field]),
+    stg_error([ "2", "0 0 0", Line, "2 3 1 1", "3 0 1 2" ], 3,
+              not_an_integer(Field), Text),
+    contains(Text, ":3: ").
+
+test(nul_after_field) :-
+    stg_error([ "2", "0 0 0", "1 5 1 0\x0\garbage", "2 3 1 1", "3 0 1 2" ], 3,
+              not_an_integer("0\x0\garbage"), _).
+
+test(nul_field) :-
+    stg_error([ "2", "0 0 0", "1 5 1 \x0\ 0", "2 3 1 1", "3 0 1 2" ], 3,
+              not_an_integer("\x0\"), _).
+
+test(non_ascii_field) :-
+    stg_error([ "2", "0 0 0", "1 5 1 0", "2 3 1 1", "3 0 1 2\u00b2" ], 5,
+              not_an_integer(_), _).
+
+test(header_extra_field) :-
+    stg_error([ "2 7", "0 0 0", "1 5 1 0", "2 3 1 1", "3 0 1 2" ], 1,
+              expected(task_count), _).
+
+test(crlf_lines) :-
+    with_lines_file([ "2\r", "0 0 0\r", "1 5 1 0\r", "2 3 1 1\r", "3 0 1 2\r" ], Path,
+              read_stg(Path, P)),
+    P == problem([task(1, 5), task(2, 3)], [prec(1, 2)]).
+
+test(all_data_files) :-
+    absolute_file_name(stg_data(.), Dir, [file_type(directory)]),
+    findall(F, directory_member(Dir, F, [recursive(true), extensions([stg])]), Files),
+    length(Files, Count),
+    assertion(Count >= 90),
+    forall(member(F, Files), read_stg(F, _)).
 
 test(cycle_message) :-
     catch(problem_graph(problem([task(a, 1), task(b, 1), task(c, 1)],
@@ -150,7 +192,8 @@ test(read) :-
                        [prec(a, c), prec(b, c), prec(c, d)]).
 
 in_error(Lines, Line, Reason) :-
-    with_lines_file(Lines, Path, catch(read_schedule_in(Path, _, _), E, true)),
+    with_lines_file(Lines, Path,
+                    catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
     E = error(syntax_error(task_graph(Reason)), file(Path, Line, _, _)).
 
 test(unknown_task_in_pair) :-
@@ -179,9 +222,46 @@ test(bad_processors) :-
 test(short) :-
     in_error([ "[a].", "[]." ], 2, missing_header_lines).
 
+test(comments_and_full_stops) :-
+    with_lines_file([ "[a, b]. % tasks", "[b].", "% the processors:", "2 % no full stop",
+                      "0.", "[1-[a, b]].", "(a, b) % one pair" ], Path,
+                    read_schedule_in(Path, Problem, 2)),
+    Problem == problem([task(a, 1), task(b, 1)], [prec(a, b)]).
+
+test(text_after_full_stop) :-
+    schedule_in(L0),
+    nth1(4, L0, _, Rest),
+    nth1(4, Lines, "2. garbage here (", Rest),
+    in_error(Lines, 4, text_after_full_stop("garbage here (")).
+
+test(second_pair_on_a_line) :-
+    schedule_in(L0),
+    nth1(7, L0, _, Rest),
+    nth1(7, Lines, "(a, c). (b, d)", Rest),
+    in_error(Lines, 7, text_after_full_stop("(b, d)")).
+
+test(two_terms_without_full_stop) :-
+    schedule_in(L0),
+    nth1(7, L0, _, Rest),
+    nth1(7, Lines, "(a, c) (b, d)", Rest),
+    in_error(Lines, 7, not_a_term("(a, c) (b, d)")).
+
+test(absurd_processors) :-
+    schedule_in(L0),
+    nth1(4, L0, _, Rest),
+    nth1(4, Lines, "1000000000000000000000000000000.", Rest),
+    P is 10^30,
+    in_error(Lines, 4, expected(processors, P)).
+
+test(nul_byte) :-
+    schedule_in(L0),
+    nth1(2, L0, _, Rest),
+    nth1(2, Lines, "[a, b\x0\, c, d].", Rest),
+    in_error(Lines, 2, not_a_term(_)).
+
 test(cycle) :-
     with_lines_file([ "[a, b].", "[a, b].", "1.", "0.", "[1-[a, b]].", "(a, b)", "(b, a)" ],
-              Path, catch(read_schedule_in(Path, _, _), E, true)),
+              Path, catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
     E = error(domain_error(acyclic_precedence, Cycle), _),
     memberchk(Cycle, [[a, b, a], [b, a, b]]).
 

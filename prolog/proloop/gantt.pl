@@ -28,6 +28,16 @@ facts, one per task, listing each processor's tasks in the order it is to
 run them, and check_allocation/3 validates them and computes the
 schedule they give.  Every task starts as soon as its processor has
 finished the task before it and all its predecessors have finished.
+
+Every predicate here checks the schedule it is given as schedule/4 of
+library(proloop/schedule) describes it: Length and LowerBound
+non-negative integers, Status `optimal` or `feasible`, and every slot
+slot(Task, Processor, Start, End) with a ground task, a processor from 1
+to max_processors/1 and 0 =< Start =< End =< Length, no two slots of a
+processor overlapping.  Anything else raises a type, instantiation or
+domain error; a chart is never drawn from a schedule it would
+misrepresent.  The cost of a chart depends on its width and its slots,
+not on the length of the schedule, so schedules of any length chart.
 */
 
 %!  gantt(+Schedule) is det.
@@ -37,11 +47,14 @@ finished the task before it and all its predecessors have finished.
 %   length, lower bound and status, one row per processor with the task
 %   names in their time slots, dots for idle time and the idle total at
 %   the end of the row, and a time ruler below.  The chart is scaled to
-%   the terminal width, or to width(Columns) when given.  It has a row
+%   the terminal width, or to width(Columns) when given, Columns from 1
+%   to 1000 (a chart has at least 10 columns of time).  It has a row
 %   for every processor a task uses, or processors(N) rows when given
-%   (a schedule may leave processors unused).  Rows are labelled P1,
-%   P2, ... or by the names of row_names(Names), one per processor (the
-%   robots a planner allocated the tasks to, for instance).
+%   (a schedule may leave processors unused), N at most
+%   max_processors/1.  Rows are labelled P1, P2, ... or by the names of
+%   row_names(Names), one per processor (the robots a planner allocated
+%   the tasks to, for instance).  A schedule without tasks prints the
+%   header and a line saying so.
 
 gantt(Schedule) :-
     gantt(Schedule, []).
@@ -50,43 +63,106 @@ gantt(Schedule, Options) :-
     must_be(list, Options),
     schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options),
     (   option(width(Width), Options)
-    ->  must_be(positive_integer, Width)
+    ->  must_be_width(Width)
     ;   terminal_width(Width)
     ),
     plural(Processors, Plural),
     format("Length ~w (~w, lower bound ~w) on ~d processor~a~n",
            [Length, Status, Lower, Processors, Plural]),
-    row_labels(Options, Processors, Labels, LabelWidth),
-    Column is max(5, LabelWidth + 1),
-    RowWidth is max(10, Width - Column - 11),
-    Scale is RowWidth / max(1, Length),
-    forall(nth1(P, Labels, Label),
-           processor_row(P, Label, Column, Slots, Length, Scale, RowWidth)),
-    ruler(Column, Length, Scale, RowWidth).
+    (   Slots == []
+    ->  format("No tasks: the schedule is empty.~n")
+    ;   row_labels(Options, Processors, Labels, LabelWidth),
+        Column is max(5, LabelWidth + 1),
+        RowWidth is max(10, Width - Column - 11),
+        Scale = scale(RowWidth, max(1, Length)),
+        forall(nth1(P, Labels, Label),
+               processor_row(P, Label, Column, Slots, Length, Scale, RowWidth)),
+        ruler(Column, Length, Scale, RowWidth)
+    ).
 
 plural(1, '') :- !.
 plural(_, s).
 
+max_width(1000).
+
+must_be_width(Width) :-
+    must_be(positive_integer, Width),
+    max_width(Max),
+    (   Width =< Max
+    ->  true
+    ;   domain_error(between(1, Max), Width)
+    ).
+
 terminal_width(Width) :-
+    max_width(Max),
     (   catch(tty_size(_, Columns), _, fail)
-    ->  Width = Columns
+    ->  Width is min(Columns, Max)
     ;   Width = 80
     ).
 
+%   column(+Scale, +Time, -Column): the column of Time on a row of
+%   Width columns for a schedule of Length, in integer arithmetic, exact
+%   for lengths of any size.
+
+column(scale(Width, Length), Time, Column) :-
+    Column is Time * Width // Length.
+
 schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options) :-
     must_be(nonvar, Schedule),
-    (   Schedule = schedule(Length, Lower, Status, Slots), is_list(Slots)
+    (   Schedule = schedule(Length, Lower, Status, Slots)
     ->  true
     ;   type_error(schedule, Schedule)
     ),
+    must_be(nonneg, Length),
+    must_be(nonneg, Lower),
+    must_be(atom, Status),
+    (   memberchk(Status, [optimal, feasible])
+    ->  true
+    ;   domain_error(schedule_status, Status)
+    ),
+    must_be(list, Slots),
+    maplist(must_be_slot(Length), Slots),
+    no_overlap(Slots),
     foldl(max_processor, Slots, 0, Used),
     (   option(processors(Processors), Options)
-    ->  must_be(positive_integer, Processors),
+    ->  must_be_processors(Processors),
         (   Processors >= Used
         ->  true
         ;   domain_error(processors_at_least(Used), Processors)
         )
     ;   Processors = Used
+    ).
+
+must_be_slot(Length, Slot) :-
+    must_be(nonvar, Slot),
+    (   Slot = slot(Task, Processor, Start, End)
+    ->  true
+    ;   type_error(slot, Slot)
+    ),
+    must_be(ground, Task),
+    must_be(integer, Processor),
+    must_be(integer, Start),
+    must_be(integer, End),
+    max_processors(Max),
+    (   between(1, Max, Processor),
+        0 =< Start, Start =< End, End =< Length
+    ->  true
+    ;   domain_error(slot, Slot)
+    ).
+
+%   Slots of one processor overlap when one starts before another ends;
+%   a slot of a zero-time task overlaps nothing.
+
+no_overlap(Slots) :-
+    findall(P-(Start-Slot),
+            ( member(Slot, Slots), Slot = slot(_, P, Start, End), End > Start ),
+            Keyed0),
+    msort(Keyed0, Keyed),
+    (   append(_, [P-(_-Slot1), P-(Start2-Slot2)|_], Keyed),
+        arg(4, Slot1, End1),
+        Start2 < End1
+    ->  domain_error(disjoint_slots, [Slot1, Slot2])
+    ;   true
     ).
 
 max_processor(slot(_, P, _, _), M0, M) :-
@@ -136,8 +212,10 @@ processor_row(P, Label, Column, Slots, Length, Scale, Width) :-
 on_processor(P, slot(_, P, _, _)).
 
 paint_slot(Row, Width, Scale, Name, Start, End) :-
-    C0 is min(Width - 1, floor(Start * Scale)),
-    C1 is max(C0 + 1, min(Width, floor(End * Scale))),
+    column(Scale, Start, S),
+    column(Scale, End, E),
+    C0 is min(Width - 1, S),
+    C1 is max(C0 + 1, min(Width, E)),
     format(codes(NameCodes), "~w", [Name]),
     Cells is C1 - C0,
     label_codes(Cells, NameCodes, Label),
@@ -173,7 +251,7 @@ busy_time(slot(_, _, Start, End), B0, B) :-
 
 ruler(Column, Length, Scale, Width) :-
     tick_step(Length, Width, Step),
-    findall(T, (between(0, Length, T), T mod Step =:= 0), Ticks0),
+    ticks(Length, Step, Ticks0),
     (   last(Ticks0, Length)
     ->  Ticks = Ticks0
     ;   append(Ticks0, [Length], Ticks)
@@ -190,17 +268,31 @@ ruler(Column, Length, Scale, Width) :-
     format("~t~*|~s~n", [Column, LineCodes]),
     format("~t~*|~s~n", [Column, LabelCodes]).
 
+%   tick_step(+Length, +Width, -Step): the least round step that puts at
+%   most one tick in 8 columns, or in two more than the digits of Length
+%   when these are more, found in integers, as the logarithm of a length
+%   beyond the range of floats cannot be taken.
+
 tick_step(Length, Width, Step) :-
-    MaxTicks is max(1, Width // 8),
-    Raw is max(1, Length / MaxTicks),
-    Power is 10 ** floor(log10(Raw)),
-    member(M, [1, 2, 5, 10]),
-    Step is integer(M * Power),
-    Step >= Raw,
+    format(codes(Digits), "~d", [Length]),
+    length(Digits, LabelWidth),
+    MaxTicks is max(1, Width // max(8, LabelWidth + 2)),
+    between(0, inf, E),
+    member(M, [1, 2, 5]),
+    Step is M * 10^E,
+    Step * MaxTicks >= Length,
     !.
 
+%   The multiples of Step up to Length, enumerated by multiple so that a
+%   long schedule costs no more than a short one.
+
+ticks(Length, Step, Ticks) :-
+    Last is Length // Step,
+    findall(T, ( between(0, Last, K), T is K * Step ), Ticks).
+
 place_tick(Line, Labels, Scale, Width, T, Free, Next) :-
-    C is min(Width - 1, floor(T * Scale)),
+    column(Scale, T, TC),
+    C is min(Width - 1, TC),
     I is C + 1,
     nb_setarg(I, Line, 0'+),
     format(codes(Text), "~w", [T]),
@@ -240,12 +332,27 @@ gantt_svg(Schedule, File, Options) :-
         write_svg(Out, Length, Lower, Status, Slots, Processors, Options),
         close(Out)).
 
+write_svg(Out, Length, Lower, Status, [], Processors, _) :-
+    !,
+    Left = 60, Width is Left + 900 + 20,
+    svg_header(Out, Width, 70, Left, Length, Lower, Status, Processors),
+    format(Out, '<text x="~w" y="50">No tasks: the schedule is empty.</text>~n',
+           [Left]),
+    format(Out, '</svg>~n', []).
 write_svg(Out, Length, Lower, Status, Slots, Processors, Options) :-
     row_labels(Options, Processors, Labels, LabelWidth),
     Left is max(60, 20 + 7 * LabelWidth), Top = 40, RowH = 36, ChartW = 900,
     Width is Left + ChartW + 20,
     Height is Top + Processors * RowH + 50,
-    Scale is ChartW / max(1, Length),
+    Scale = scale(ChartW, max(1, Length)),
+    svg_header(Out, Width, Height, Left, Length, Lower, Status, Processors),
+    forall(nth1(P, Labels, Label),
+           svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length)),
+    AxisY is Top + Processors * RowH + 5,
+    svg_axis(Out, Length, Left, AxisY, Scale, ChartW),
+    format(Out, '</svg>~n', []).
+
+svg_header(Out, Width, Height, Left, Length, Lower, Status, Processors) :-
     format(Out, '<?xml version="1.0" encoding="UTF-8"?>~n', []),
     format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="~w" height="~w" \c
                  font-family="sans-serif" font-size="12">~n', [Width, Height]),
@@ -254,18 +361,20 @@ write_svg(Out, Length, Lower, Status, Slots, Processors, Options) :-
                  <line x1="0" y1="0" x2="0" y2="6" stroke="#ccc" stroke-width="2"/>\c
                  </pattern></defs>~n', []),
     format(Out, '<text x="~w" y="20" font-size="14">Length ~w (~w, lower bound ~w) \c
-                 on ~w processors</text>~n', [Left, Length, Status, Lower, Processors]),
-    forall(nth1(P, Labels, Label),
-           svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length)),
-    AxisY is Top + Processors * RowH + 5,
-    svg_axis(Out, Length, Left, AxisY, Scale, ChartW),
-    format(Out, '</svg>~n', []).
+                 on ~w processors</text>~n', [Left, Length, Status, Lower, Processors]).
+
+%   svg_x(+Scale, +Time, -X): the distance of Time from the left of the
+%   chart, a rational number, exact for lengths beyond the range of
+%   floats (format/2 writes it with ~3f).
+
+svg_x(scale(ChartW, Length), Time, X) :-
+    X is Time * ChartW rdiv Length.
 
 svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length) :-
     Y is Top + (P - 1) * RowH,
     BoxH is RowH - 6,
     TextY is Y + RowH / 2 + 4,
-    RowW is Length * Scale,
+    svg_x(Scale, Length, RowW),
     xml_escaped(Label, Escaped),
     format(Out, '<text x="10" y="~w">~w</text>~n', [TextY, Escaped]),
     format(Out, '<rect x="~w" y="~w" width="~3f" height="~w" fill="url(#idle)" \c
@@ -274,19 +383,21 @@ svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length) :-
            svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale)).
 
 svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale) :-
-    X is Left + Start * Scale,
-    W is (End - Start) * Scale,
+    svg_x(Scale, Start, X0),
+    X is Left + X0,
+    Time is End - Start,
+    svg_x(Scale, Time, W),
     term_hash(Name, Hash),
     Hue is Hash mod 360,
+    format(atom(Label), '~w', [Name]),
+    xml_escaped(Label, Escaped),
     format(Out, '<rect x="~3f" y="~w" width="~3f" height="~w" \c
                  fill="hsl(~w,60%,75%)" stroke="#333"><title>~w: ~w-~w</title></rect>~n',
-           [X, Y, W, BoxH, Hue, Name, Start, End]),
-    format(atom(Label), '~w', [Name]),
+           [X, Y, W, BoxH, Hue, Escaped, Start, End]),
     atom_length(Label, L),
     (   W >= L * 7 + 2
-    ->  TX is X + W / 2,
+    ->  TX is X + W rdiv 2,
         TY is Y + BoxH / 2 + 4,
-        xml_escaped(Label, Escaped),
         format(Out, '<text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
                [TX, TY, Escaped])
     ;   true
@@ -297,8 +408,10 @@ svg_axis(Out, Length, Left, Y, Scale, ChartW) :-
     format(Out, '<line x1="~w" y1="~w" x2="~w" y2="~w" stroke="#000"/>~n',
            [Left, Y, X1, Y]),
     tick_step(Length, 100, Step),
-    forall(( between(0, Length, T), T mod Step =:= 0 ),
-           ( X is Left + T * Scale,
+    ticks(Length, Step, Ticks),
+    forall(member(T, Ticks),
+           ( svg_x(Scale, T, X0),
+             X is Left + X0,
              Y2 is Y + 5, TY is Y + 18,
              format(Out, '<line x1="~3f" y1="~w" x2="~3f" y2="~w" stroke="#000"/>\c
                           <text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
@@ -344,15 +457,16 @@ write_allocation(Schedule, File) :-
 %!  read_allocation(+File, -Allocation) is det.
 %
 %   Reads the at(Task, Processor) facts of File into the list
-%   Allocation, in file order.  A term that is not at/2 with a ground
-%   task and a positive integer processor raises a syntax error naming
-%   the file and line.
+%   Allocation, in file order.  The file is read as UTF-8, the encoding
+%   write_allocation/2 writes.  A term that is not at/2 with a ground
+%   task and an integer processor from 1 to max_processors/1 raises a
+%   syntax error naming the file and line.
 
 read_allocation(File, Allocation) :-
     must_be(atomic, File),
     absolute_file_name(File, Path, [access(read)]),
     setup_call_cleanup(
-        open(Path, read, In),
+        open(Path, read, In, [encoding(utf8)]),
         read_at_facts(In, Path, Allocation),
         close(In)).
 
@@ -361,7 +475,7 @@ read_at_facts(In, Path, Facts) :-
     (   Term == end_of_file
     ->  Facts = []
     ;   stream_position_data(line_count, Pos, Line),
-        (   Term = at(Task, P), ground(Task), integer(P), P >= 1
+        (   Term = at(Task, P), ground(Task), processor(P)
         ->  Facts = [at(Task, P)|Rest],
             read_at_facts(In, Path, Rest)
         ;   throw(error(syntax_error(allocation(Term)),
@@ -378,14 +492,17 @@ read_at_facts(In, Path, Facts) :-
 %   finished.  The processors are those numbered in Allocation, and
 %   Schedule's lower bound and status are for that many processors.
 %
-%   Errors: existence_error(task, Task) for a task not in Problem,
+%   An empty Allocation of an empty Problem gives the empty schedule.
+%
+%   Errors: instantiation_error for an unbound term, task or processor,
+%   existence_error(task, Task) for a task not in Problem,
 %   permission_error(allocate, task, Task) for a task allocated twice,
 %   existence_error(allocation, Task) for a task not allocated,
 %   type_error(allocation, Term) for a term that is not at(Task,
-%   Processor) with a positive integer processor, and
-%   domain_error(executable_allocation, Waits) when the processor orders
-%   contradict the precedences; Waits lists waits(Task, Processor,
-%   Predecessor) for every processor stuck at that point.
+%   Processor) with an integer processor from 1 to max_processors/1,
+%   and domain_error(executable_allocation, Waits) when the processor
+%   orders contradict the precedences; Waits lists waits(Task,
+%   Processor, Predecessor) for every processor stuck at that point.
 
 check_allocation(Problem, Allocation, Schedule) :-
     must_be(list, Allocation),
@@ -403,8 +520,9 @@ check_allocation(Problem, Allocation, Schedule) :-
     ;   true
     ),
     foldl(max_entry_processor, Entries, 0, Processors),
-    numlist(1, Processors, Ps),
-    maplist(processor_queue(Entries), Ps, Queues),
+    findall(Queue,
+            ( between(1, Processors, P), processor_queue(Entries, P, Queue) ),
+            Queues),
     Graph = graph(N, _, _, _, _, _, _, _),
     functor(Finish, finish, N),
     run_queues(Queues, Graph, Finish, Starts),
@@ -414,7 +532,8 @@ check_allocation(Problem, Allocation, Schedule) :-
     sort(0, @=<, Slots0, Slots1),
     sort_slots(Slots1, Slots),
     foldl(slot_end, Slots, 0, Length),
-    schedule_lower_bound(Problem, Processors, Bound),
+    BoundProcessors is max(1, Processors),
+    schedule_lower_bound(Problem, BoundProcessors, Bound),
     (   Length =< Bound
     ->  Status = optimal, Lower = Length
     ;   Status = feasible, Lower = Bound
@@ -422,14 +541,26 @@ check_allocation(Problem, Allocation, Schedule) :-
     Schedule = schedule(Length, Lower, Status, Slots).
 
 allocation_entry(Graph, Term, I-P) :-
-    (   nonvar(Term), Term = at(Name, P), integer(P), P >= 1
+    must_be(nonvar, Term),
+    (   Term = at(Name, P)
     ->  true
     ;   type_error(allocation, Term)
     ),
-    (   ground(Name), graph_task(Graph, I, Name, _)
+    must_be(ground, Name),
+    must_be(nonvar, P),
+    (   processor(P)
+    ->  true
+    ;   type_error(allocation, Term)
+    ),
+    (   graph_task(Graph, I, Name, _)
     ->  true
     ;   existence_error(task, Name)
     ).
+
+processor(P) :-
+    integer(P),
+    max_processors(Max),
+    between(1, Max, P).
 
 max_entry_processor(_-P, M0, M) :-
     M is max(M0, P).
@@ -489,8 +620,15 @@ slot_end(slot(_, _, _, E), M0, M) :-
 :- multifile prolog:error_message//1.
 
 prolog:error_message(syntax_error(allocation(Term))) -->
-    [ 'expected at(Task, Processor) with a positive integer processor, found ~q'-
-      [Term] ].
+    { max_processors(Max) },
+    [ 'expected at(Task, Processor) with a processor from 1 to ~d, found ~q'-
+      [Max, Term] ].
+prolog:error_message(domain_error(slot, Slot)) -->
+    { max_processors(Max) },
+    [ 'a slot is slot(Task, Processor, Start, End) with a processor from 1 to ~d \c
+       and 0 =< Start =< End =< the length of the schedule, found ~q'-[Max, Slot] ].
+prolog:error_message(domain_error(disjoint_slots, [Slot1, Slot2])) -->
+    [ 'two slots of one processor overlap: ~q and ~q'-[Slot1, Slot2] ].
 prolog:error_message(domain_error(executable_allocation, Waits)) -->
     [ 'The allocation deadlocks: the processor orders contradict the precedences:' ],
     waits(Waits).

@@ -47,7 +47,8 @@ rvm1_joint_speed(roll, 163).
 %   vector From to To (see the module header for the model).  Options
 %   are speed(Level) with Level in 0..9 (default 9) and
 %   overhead(Seconds) (default 0.2).  A move that changes no joint takes
-%   no time.
+%   no time.  Joint angles and the overhead are finite numbers: NaN or
+%   an infinity raises domain_error(finite_float, Value).
 
 motion_time(From, To, Seconds, Options) :-
     joint_list(From, Fs),
@@ -72,7 +73,7 @@ joint_list(Joints, List) :-
     must_be(nonvar, Joints),
     (   Joints = joints(_, _, _, _, _)
     ->  Joints =.. [_|List],
-        maplist(must_be(number), List)
+        maplist(must_be_finite, List)
     ;   type_error(joints, Joints)
     ).
 
@@ -100,24 +101,39 @@ leg_time(Options, To, From-S0, To-S) :-
 %   Options are those of motion_time/4 plus unit(Seconds), the length of
 %   a time unit (default 0.1, so times are in tenths of a second), and
 %   extra(Seconds), time the task spends beyond moving (gripping,
-%   reading a barcode; default 0).
+%   reading a barcode; default 0), both finite.  The division by the
+%   unit is exact, so that a tiny unit gives a large time, not a float
+%   overflow.
 
 robot_task(Name, Joints, task(Name, Time), Options) :-
     must_be(ground, Name),
     path_time(Joints, Move, Options),
     option(unit(Unit), Options, 0.1),
-    must_be(number, Unit),
+    must_be_finite(Unit),
     (   Unit > 0
     ->  true
     ;   domain_error(positive_number, Unit)
     ),
     option(extra(Extra), Options, 0),
     nonneg_number(Extra),
-    Time is ceiling((Move + Extra) / Unit - 1.0e-9).
+    Units is (rational(Move) + rational(Extra)) / rational(Unit),
+    Time is ceiling(Units - 1 rdiv 1_000_000_000).
 
 nonneg_number(X) :-
-    must_be(number, X),
+    must_be_finite(X),
     (   X >= 0
     ->  true
     ;   domain_error(nonneg, X)
+    ).
+
+%   must_be_finite(@X): X is a number that a float holds, neither NaN nor
+%   infinite.
+
+must_be_finite(X) :-
+    must_be(number, X),
+    (   catch(F is float(X), error(evaluation_error(_), _), fail),
+        F =:= F,
+        abs(F) =< 1.7976931348623157e308
+    ->  true
+    ;   domain_error(finite_float, X)
     ).

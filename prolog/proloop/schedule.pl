@@ -3,6 +3,7 @@
             schedule_lower_bound/3,     % +Problem, +Processors, -Bound
             read_stg/2,                 % +File, -Problem
             read_schedule_in/3,         % +File, -Problem, -Processors
+            max_processors/1,           % -Max
             motion_time/4,              % +From, +To, -Seconds, +Options
             path_time/3,                % +Joints, -Seconds, +Options
             robot_task/4                % +Name, +Joints, -Task, +Options
@@ -79,7 +80,8 @@ second (robot.stg on 4 processors).
 
 %!  schedule(+Problem, +Processors, -Schedule, +Options) is det.
 %
-%   Schedules Problem on Processors identical processors.  Schedule is
+%   Schedules Problem on Processors identical processors, at most
+%   max_processors/1 of them.  Schedule is
 %   schedule(Length, LowerBound, Status, Slots): Status is `optimal` when
 %   Length is proven minimal (LowerBound then equals Length), else
 %   `feasible` with LowerBound the best bound known; Slots lists
@@ -88,8 +90,9 @@ second (robot.stg on 4 processors).
 %
 %     - algorithm(+Algorithm): `best_first` (default), `exact` or
 %       list(Priority) with Priority `cp_misf` or `hlfet`;
-%     - time_limit(+Seconds): bound on the search (default 10);
-%       `infinite` lets the search run until it has proven optimality;
+%     - time_limit(+Seconds): bound on the search (default 10), a
+%       non-negative number; `infinite` lets the search run until it has
+%       proven optimality;
 %     - resources(+Uses): Uses is a list of Task-Resources, Resources a
 %       list of atoms (critical sections, say); two tasks that use a
 %       common resource never run at the same time.  With resources every
@@ -100,11 +103,12 @@ second (robot.stg on 4 processors).
 %       `optimal` only when it meets that bound.
 
 schedule(Problem, Processors, Schedule, Options) :-
-    must_be(positive_integer, Processors),
+    must_be_processors(Processors),
     must_be(list, Options),
     option(algorithm(Algorithm), Options, best_first),
-    must_be(nonvar, Algorithm),
-    (   memberchk(Algorithm, [best_first, exact, list(cp_misf), list(hlfet)])
+    (   \+ ground(Algorithm)
+    ->  instantiation_error(Algorithm)
+    ;   memberchk(Algorithm, [best_first, exact, list(cp_misf), list(hlfet)])
     ->  true
     ;   domain_error(schedule_algorithm, Algorithm)
     ),
@@ -129,16 +133,22 @@ schedule(Problem, Processors, Schedule, Options) :-
     assign_processors(Graph, Processors, Starts, Slots),
     Schedule = schedule(Length, Lower, Status, Slots).
 
-time_limit_deadline(infinite, inf) :-
-    !.
+%   A limit too large to add to the clock as a float is a deadline that
+%   never comes.
+
 time_limit_deadline(Limit, Deadline) :-
-    must_be(number, Limit),
-    (   Limit >= 0
-    ->  true
-    ;   domain_error(time_limit, Limit)
-    ),
-    get_time(Now),
-    Deadline is Now + Limit.
+    (   Limit == infinite
+    ->  Deadline = inf
+    ;   must_be(number, Limit),
+        (   Limit >= 0
+        ->  true
+        ;   domain_error(time_limit, Limit)
+        ),
+        get_time(Now),
+        catch(Deadline is Now + Limit,
+              error(evaluation_error(float_overflow), _),
+              Deadline = inf)
+    ).
 
 run_algorithm(list(Priority), Context0, Bound, _, Length, Bound, Starts) :-
     !,
@@ -181,14 +191,15 @@ best_list_schedule(Scheduler, Context, Bound, Stop, Incumbent) :-
 %   what a list schedule most often gets wrong, and a few hundred tries
 %   cost less than a small search.  The noise comes from a fixed linear
 %   congruential sequence, so results do not depend on the global random
-%   state.  It stops at the time Stop (`inf` for none), after 500 runs
-%   or at the bound.
+%   state, and is a rational number, so that it stays exact for task
+%   times beyond the range of floats.  It stops at the time Stop (`inf`
+%   for none), after 500 runs or at the bound.
 
 perturbed_list_schedules(Scheduler, Context, Bound, Stop, Incumbent) :-
     Context = ctx(_, N, Times, _, _, _, _, _, _, _),
     Times =.. [_|Ts],
     sum_list(Ts, Work),
-    Mean is max(1, Work / max(1, N)),
+    Mean is max(1, Work rdiv max(1, N)),
     perturbed_runs(0, Scheduler, Context, Mean, Bound, Stop, 12345, Incumbent).
 
 perturbed_runs(Run, Scheduler, Context, Mean, Bound, Stop, Seed0, Incumbent) :-
@@ -226,7 +237,7 @@ perturbed_context(Context0, Noise, Seed0, Seed, Context) :-
 noisy_key(Tails, Noise, I, Key-I, Seed0, Seed) :-
     Seed is (Seed0 * 1103515245 + 12345) mod 2147483648,
     arg(I, Tails, Tail),
-    Key is -(Tail + Noise * Seed / 2147483648).
+    Key is -(Tail + Noise * Seed rdiv 2147483648).
 
                  /*******************************
                  *           RESOURCES          *
@@ -374,16 +385,16 @@ newly_ready(Done, Context, Finished, Ready0, Ready) :-
 %!  schedule_lower_bound(+Problem, +Processors, -Bound) is det.
 %
 %   Bound is a lower bound on the length of every schedule of Problem on
-%   Processors processors: the maximum of the critical path, ⌈work/P⌉,
-%   the head-load and tail-load bounds (the tasks that can start no
-%   earlier than H, or must end at least Q before the end, need their
-%   work divided over P processors on top of H or Q), and the
-%   Fernandez–Bussell bound (work that must fall inside a time interval
-%   whatever the schedule), the latter iterated with the deadline raised
-%   to the bound found until it no longer grows.
+%   Processors processors (at most max_processors/1): the maximum of the
+%   critical path, ⌈work/P⌉, the head-load and tail-load bounds (the
+%   tasks that can start no earlier than H, or must end at least Q
+%   before the end, need their work divided over P processors on top of
+%   H or Q), and the Fernandez–Bussell bound (work that must fall inside
+%   a time interval whatever the schedule), the latter iterated with the
+%   deadline raised to the bound found until it no longer grows.
 
 schedule_lower_bound(Problem, Processors, Bound) :-
-    must_be(positive_integer, Processors),
+    must_be_processors(Processors),
     problem_graph(Problem, Graph),
     search_context(Graph, Processors, cp_misf, Context),
     root_bound(Context, Bound).
@@ -1015,20 +1026,48 @@ sweep([X-Delta|Events], A, P, X0, Work0, Slope0, E0, E) :-
                  *******************************/
 
 %   deadline_bound(+Context, +Bound0, +Length, +Deadline, -Bound) raises
-%   the root bound while deadline propagation refutes a schedule of the
-%   bound's length, up to the incumbent's Length.  A refutation costs
-%   more than a node can afford, but at the root it closes the last
-%   units of gap, which the search could refute only by exhausting a
-%   tree exponential in the number of tasks.  When the time limit
+%   the root bound past every length below the incumbent's Length that
+%   deadline propagation refutes.  A refutation costs more than a node
+%   can afford, but at the root it closes the last units of gap, which
+%   the search could refute only by exhausting a tree exponential in the
+%   number of tasks.  Refuting L refutes every shorter length too, so
+%   the lengths are tried at steps that double from the bound and then
+%   bisected: the gap grows with the task times, and trying it unit by
+%   unit would take time in proportion to them.  When the time limit
 %   passes the bound reached so far stands.
 
 deadline_bound(Context, Bound0, Length, Deadline, Bound) :-
-    (   Bound0 < Length,
-        deadline_refuted(Context, Bound0, Deadline)
-    ->  Bound1 is Bound0 + 1,
-        deadline_bound(Context, Bound1, Length, Deadline, Bound)
-    ;   Bound = Bound0
+    deadline_gallop(Context, Bound0, 1, Length, Deadline, Bound).
+
+%   Every length below Low is refuted; L is Step - 1 above it.
+
+deadline_gallop(Context, Low, Step, Length, Deadline, Bound) :-
+    L is min(Low + Step - 1, Length - 1),
+    (   L < Low
+    ->  Bound = Low
+    ;   deadline_refuted_in_time(Context, L, Deadline)
+    ->  Low1 is L + 1,
+        Step1 is 2 * Step,
+        deadline_gallop(Context, Low1, Step1, Length, Deadline, Bound)
+    ;   deadline_bisect(Context, Low, L, Deadline, Bound)
     ).
+
+%   Every length below Low is refuted, High is not.
+
+deadline_bisect(Context, Low, High, Deadline, Bound) :-
+    (   Low >= High
+    ->  Bound = Low
+    ;   Mid is (Low + High) // 2,
+        (   deadline_refuted_in_time(Context, Mid, Deadline)
+        ->  Low1 is Mid + 1,
+            deadline_bisect(Context, Low1, High, Deadline, Bound)
+        ;   deadline_bisect(Context, Low, Mid, Deadline, Bound)
+        )
+    ).
+
+deadline_refuted_in_time(Context, L, Deadline) :-
+    before(Deadline),
+    deadline_refuted(Context, L, Deadline).
 
 %   deadline_refuted(+Context, +L, +Deadline) is semidet: no schedule
 %   ends by L.  Every task must run inside its window [Release, Due],

@@ -2,7 +2,9 @@
           [ problem_graph/2,            % +Problem, -Graph
             graph_task/4,               % +Graph, ?Index, ?Name, ?Time
             read_stg/2,                 % +File, -Problem
-            read_schedule_in/3          % +File, -Problem, -Processors
+            read_schedule_in/3,         % +File, -Problem, -Processors
+            max_processors/1,           % -Max
+            must_be_processors/1        % @Processors
           ]).
 :- use_module(library(apply)).
 :- use_module(library(assoc)).
@@ -27,6 +29,11 @@ Two file formats are read:
     `Id Time NPred Pred...`, then comment lines starting with `#`.
     The dummy entry (0) and exit (n+1) tasks carry no work and their
     precedences are implied, so they are left out of the problem.
+    Every field is a string of decimal digits and every predecessor
+    has a smaller id than its task, as the format defines.  The reader
+    takes nothing else: a sign, a radix, a NUL byte or a later
+    predecessor means a damaged or foreign file, and reading it as
+    numbers would hide that.
   - read_schedule_in/3 reads the book's `schedule.in` layout, five
     header lines followed by one precedence pair per line:
 
@@ -42,8 +49,10 @@ Two file formats are read:
     ```
 
     A task class groups the tasks that share a processing time; every
-    task is in exactly one class.  The final full stop of a line is
-    optional, `%` starts a comment and blank lines are skipped.
+    task is in exactly one class.  Every line holds at most one term;
+    its full stop is optional, `%` starts a comment and blank lines are
+    skipped.  Anything after the full stop but a comment is an error,
+    not a second term silently dropped.
 
 A malformed file raises error(syntax_error(task_graph(Reason)),
 file(File, Line, -1, 0)), which prints as `File:Line: Reason`.
@@ -266,30 +275,79 @@ graph_task(graph(N, Names, Times, _, _, _, _, Index), I, Name, Time) :-
 %   Reads a Standard Task Graph Set file into problem(Tasks,
 %   Precedences).  Task names are the integer ids of the file; the dummy
 %   entry and exit tasks are left out, since every other task follows the
-%   entry and precedes the exit anyway.  A missing or non-numeric field,
-%   a wrong task id, a predecessor that does not exist, too few task
+%   entry and precedes the exit anyway.  A field that is not a string of
+%   decimal digits (a NUL or any other stray byte included), a missing
+%   field, a wrong task id, a predecessor that does not exist, does not
+%   come before its task or is listed twice, too few or too many task
 %   lines or a non-zero dummy time raise a syntax error naming the file
-%   and line; a cycle raises domain_error(acyclic_precedence, Cycle).
+%   and line.  As predecessors come first, the graph has no cycle.
 
 read_stg(File, Problem) :-
     must_be(atomic, File),
     absolute_file_name(File, Path, [access(read)]),
-    setup_call_cleanup(
-        open(Path, read, In),
-        read_numbered_lines(In, 1, Lines),
-        close(In)),
-    stg_lines(Path, Lines, Problem0),
-    in_file(read_stg/2, Path, problem_graph(Problem0, _)),
-    Problem = Problem0.
+    file_lines(Path, octet, Lines),
+    stg_lines(Path, Lines, Problem).
 
-read_numbered_lines(In, LineNo, Lines) :-
-    read_line_to_string(In, Line),
-    (   Line == end_of_file
-    ->  Lines = []
-    ;   Lines = [LineNo-Line|Rest],
-        Next is LineNo + 1,
-        read_numbered_lines(In, Next, Rest)
+%   file_lines(+Path, +Encoding, -Lines): Lines holds No-Line for every
+%   line of the file, Line a string without the line end.  Lines and
+%   fields are split on codes here, as read_line_to_string/2 and
+%   split_string/4 take a NUL for the end of a line or a separator and
+%   so would hide a NUL and what follows it.
+
+file_lines(Path, Encoding, Lines) :-
+    setup_call_cleanup(
+        open(Path, read, In, [encoding(Encoding)]),
+        read_stream_to_codes(In, Codes),
+        close(In)),
+    code_lines(Codes, 1, Lines).
+
+code_lines([], _, []) :-
+    !.
+code_lines(Codes, No, [No-Line|Lines]) :-
+    line_codes(Codes, LineCodes, Rest),
+    string_codes(Line, LineCodes),
+    Next is No + 1,
+    code_lines(Rest, Next, Lines).
+
+line_codes([], [], []).
+line_codes([C|Cs], Line, Rest) :-
+    (   C == 0'\n
+    ->  Line = [],
+        Rest = Cs
+    ;   C == 0'\r, Cs = [0'\n|Rest0]
+    ->  Line = [],
+        Rest = Rest0
+    ;   Line = [C|Line1],
+        line_codes(Cs, Line1, Rest)
     ).
+
+%   line_fields(+Line, -Fields): the strings between spaces and tabs.
+
+line_fields(Line, Fields) :-
+    string_codes(Line, Codes),
+    code_fields(Codes, Fields).
+
+code_fields([], []).
+code_fields([C|Cs], Fields) :-
+    (   layout(C)
+    ->  code_fields(Cs, Fields)
+    ;   field_codes([C|Cs], FieldCodes, Rest),
+        string_codes(Field, FieldCodes),
+        Fields = [Field|More],
+        code_fields(Rest, More)
+    ).
+
+field_codes([], [], []).
+field_codes([C|Cs], Field, Rest) :-
+    (   layout(C)
+    ->  Field = [],
+        Rest = [C|Cs]
+    ;   Field = [C|Field1],
+        field_codes(Cs, Field1, Rest)
+    ).
+
+layout(0' ).
+layout(0'\t).
 
 stg_lines(File, Lines0, problem(Tasks, Precs)) :-
     exclude(blank_line, Lines0, Lines1),
@@ -299,7 +357,7 @@ stg_lines(File, Lines0, problem(Tasks, Precs)) :-
     ;   file_error(File, 1, empty_file)
     ),
     line_integers(File, HeadNo, Head, HeadInts),
-    (   HeadInts = [N|_], N >= 0
+    (   HeadInts = [N]
     ->  true
     ;   file_error(File, HeadNo, expected(task_count))
     ),
@@ -315,27 +373,21 @@ stg_lines(File, Lines0, problem(Tasks, Precs)) :-
     ;   last_line_number(Lines0, LastNo),
         file_error(File, LastNo, missing_task_lines(Total, Got))
     ),
-    foldl(stg_task(File, N), Used, 0, _),
-    findall(task(Id, Time)-Ps,
-            ( member(No-Line, Used),
-              line_integers(File, No, Line, [Id, Time, _|Ps]),
-              Id >= 1, Id =< N ),
-            TaskPreds),
-    pairs_keys(TaskPreds, Tasks),
+    foldl(stg_task(File, N), Used, Entries, 0, _),
+    findall(task(Id, Time),
+            ( member(Id-Time-_, Entries), Id >= 1, Id =< N ),
+            Tasks),
     findall(prec(P, Id),
-            ( member(task(Id, _)-Ps, TaskPreds),
-              member(P, Ps), P >= 1, P =< N ),
+            ( member(Id-_-Ps, Entries), Id =< N, member(P, Ps), P >= 1 ),
             Precs).
 
 blank_line(_-Line) :-
-    split_string(Line, "", " \t\r", [""]).
+    line_fields(Line, []).
 
 take_until_comment([], []).
 take_until_comment([No-Line|Lines], Taken) :-
-    (   sub_string(Line, 0, 1, _, "#")
-    ->  Taken = []
-    ;   split_string(Line, "", " \t\r", [Trimmed]),
-        sub_string(Trimmed, 0, 1, _, "#")
+    (   line_fields(Line, [First|_]),
+        sub_string(First, 0, 1, _, "#")
     ->  Taken = []
     ;   Taken = [No-Line|Rest],
         take_until_comment(Lines, Rest)
@@ -347,7 +399,7 @@ last_line_number(Lines, No) :-
     ;   No = 1
     ).
 
-stg_task(File, N, No-Line, Expected, Next) :-
+stg_task(File, N, No-Line, Id-Time-Preds, Expected, Next) :-
     line_integers(File, No, Line, Ints),
     (   Ints = [Id, Time, NPred|Preds]
     ->  true
@@ -357,35 +409,44 @@ stg_task(File, N, No-Line, Expected, Next) :-
     ->  true
     ;   file_error(File, No, task_id(Expected, Id))
     ),
-    (   Time >= 0
-    ->  true
-    ;   file_error(File, No, negative_time(Time))
-    ),
     length(Preds, Count),
     (   NPred =:= Count
     ->  true
     ;   file_error(File, No, predecessor_count(NPred, Count))
     ),
-    (   member(P, Preds), \+ (P >= 0, P =< N+1, P =\= Id)
-    ->  file_error(File, No, predecessor(P))
-    ;   true
-    ),
+    foldl(stg_predecessor(File, No, N, Id), Preds, [], _),
     (   (Id =:= 0 ; Id =:= N+1), Time =\= 0
     ->  file_error(File, No, dummy_time(Id, Time))
     ;   true
     ),
     Next is Expected + 1.
 
+stg_predecessor(File, No, N, Id, P, Seen, [P|Seen]) :-
+    (   P > N + 1
+    ->  file_error(File, No, predecessor(P))
+    ;   P >= Id
+    ->  file_error(File, No, later_predecessor(Id, P))
+    ;   memberchk(P, Seen)
+    ->  file_error(File, No, duplicate_predecessor(P))
+    ;   true
+    ).
+
 line_integers(File, No, Line, Ints) :-
-    split_string(Line, " \t\r", " \t\r", Fields0),
-    exclude(==(""), Fields0, Fields),
+    line_fields(Line, Fields),
     maplist(field_integer(File, No), Fields, Ints).
 
+%   Only digits: number_codes/2 would also take a sign, a radix, digit
+%   groups and character codes, none of which the format has.
+
 field_integer(File, No, Field, Int) :-
-    (   catch(number_string(Int, Field), _, fail), integer(Int)
-    ->  true
+    string_codes(Field, Codes),
+    (   maplist(decimal_digit, Codes)
+    ->  number_codes(Int, Codes)
     ;   file_error(File, No, not_an_integer(Field))
     ).
+
+decimal_digit(Code) :-
+    between(0'0, 0'9, Code).
 
 file_error(File, Line, Reason) :-
     throw(error(syntax_error(task_graph(Reason)), file(File, Line, -1, 0))).
@@ -406,19 +467,17 @@ in_file(Reader, File, Goal) :-
 %   Reads the book's `schedule.in` layout (see the module header) into
 %   problem(Tasks, Precedences) and the number of processors.  The time
 %   bound line is checked to be a non-negative integer and otherwise
-%   ignored: the scheduler finds its own bounds.  A line that is not a
-%   term, a task without class, a task in two classes, a pair naming an
-%   unknown task, or a dependent-task list that does not match the pairs
-%   raise a syntax error naming the file and line.
+%   ignored: the scheduler finds its own bounds.  A line that is not one
+%   term, text after the full stop of a line, a processor count outside
+%   1..max_processors/1, a task without class, a task in two classes, a
+%   pair naming an unknown task, or a dependent-task list that does not
+%   match the pairs raise a syntax error naming the file and line.
 
 read_schedule_in(File, Problem, Processors) :-
     must_be(atomic, File),
     absolute_file_name(File, Path, [access(read)]),
-    setup_call_cleanup(
-        open(Path, read, In),
-        read_numbered_lines(In, 1, Lines0),
-        close(In)),
-    convlist(content_line, Lines0, Lines),
+    file_lines(Path, utf8, Lines0),
+    convlist(content_line(Path), Lines0, Lines),
     (   Lines = [L1, L2, L3, L4, L5|PairLines]
     ->  true
     ;   last_line_number(Lines0, LastNo),
@@ -442,28 +501,79 @@ read_schedule_in(File, Problem, Processors) :-
     in_file(read_schedule_in/3, Path, problem_graph(Problem0, _)),
     Problem = Problem0.
 
-content_line(No-Line0, No-Text) :-
-    (   sub_string(Line0, Before, _, _, "%")
-    ->  sub_string(Line0, 0, Before, _, Line)
-    ;   Line = Line0
-    ),
-    split_string(Line, "", " \t\r", [Text0]),
-    Text0 \== "",
-    (   sub_string(Text0, B, 1, 0, ".")
-    ->  sub_string(Text0, 0, B, _, Text1),
-        split_string(Text1, "", " \t", [Text])
-    ;   Text = Text0
+%   content_line(+File, +No-Text, -No-Term) is semidet: fails for a line
+%   of layout and comments only.
+
+content_line(File, No-Text, No-Term) :-
+    line_content(Text, Content),
+    Content \== blank,
+    (   Content = term(Term)
+    ->  (   ground(Term)
+        ->  true
+        ;   file_error(File, No, not_ground(Text))
+        )
+    ;   Content = after_full_stop(Rest)
+    ->  file_error(File, No, text_after_full_stop(Rest))
+    ;   file_error(File, No, not_a_term(Text))
     ).
 
-line_term(File, No-Text, Term) :-
-    catch(term_string(Term, Text), _, file_error(File, No, not_a_term(Text))),
-    (   ground(Term)
-    ->  true
-    ;   file_error(File, No, not_ground(Text))
+%   line_content(+Text, -Content): Content is `blank`, term(Term) for a
+%   line of one term, after_full_stop(Rest) when a term and its full stop
+%   are followed by more than layout and comments, or `not_a_term`.  A
+%   line without full stop is read again with one after a newline, which
+%   also ends a comment on the line.
+
+line_content(Text, Content) :-
+    string_content(Text, Content0),
+    (   Content0 == no_full_stop
+    ->  string_concat(Text, "\n.", Closed),
+        string_content(Closed, Content1),
+        (   Content1 = term(_)
+        ->  Content = Content1
+        ;   Content = not_a_term
+        )
+    ;   Content = Content0
     ).
 
-header_term(File, No-Text, What, Value) :-
-    line_term(File, No-Text, Value),
+string_content(Text, Content) :-
+    setup_call_cleanup(
+        open_string(Text, In),
+        stream_content(In, Text, Content),
+        close(In)).
+
+stream_content(In, Text, Content) :-
+    (   catch(read_term(In, Term, []), error(syntax_error(_), _), fail)
+    ->  (   Term == end_of_file
+        ->  Content = blank
+        ;   character_count(In, End),
+            (   catch(read_term(In, end_of_file, []), error(syntax_error(_), _), fail)
+            ->  Content = term(Term)
+            ;   sub_string(Text, End, _, 0, Rest0),
+                strip_text(Rest0, Rest),
+                Content = after_full_stop(Rest)
+            )
+        )
+    ;   Content = no_full_stop
+    ).
+
+%   strip_text(+Text, -Stripped): Text without the spaces and tabs at
+%   either end.
+
+strip_text(Text, Stripped) :-
+    string_codes(Text, Codes0),
+    strip_layout(Codes0, Codes1),
+    reverse(Codes1, Reversed0),
+    strip_layout(Reversed0, Reversed),
+    reverse(Reversed, Codes),
+    string_codes(Stripped, Codes).
+
+strip_layout([C|Cs], Stripped) :-
+    layout(C),
+    !,
+    strip_layout(Cs, Stripped).
+strip_layout(Codes, Codes).
+
+header_term(File, No-Value, What, Value) :-
     (   header_ok(What, Value)
     ->  true
     ;   file_error(File, No, expected(What, Value))
@@ -471,7 +581,10 @@ header_term(File, No-Text, What, Value) :-
 
 header_ok(task_list, L) :- is_list(L).
 header_ok(dependent_tasks, L) :- is_list(L).
-header_ok(processors, P) :- integer(P), P >= 1.
+header_ok(processors, P) :-
+    integer(P),
+    max_processors(Max),
+    between(1, Max, P).
 header_ok(time_bound, B) :- integer(B), B >= 0.
 header_ok(task_classes, L) :- is_list(L).
 
@@ -498,8 +611,7 @@ named_task(File, No, TimeOf, Name, task(Name, Time)) :-
     ;   file_error(File, No, no_class(Name))
     ).
 
-pair_prec(File, Names, No-Text, prec(A, B)) :-
-    line_term(File, No-Text, Term),
+pair_prec(File, Names, No-Term, prec(A, B)) :-
     (   Term = (A, B)
     ->  true
     ;   file_error(File, No, expected(pair, Term))
@@ -518,6 +630,39 @@ check_dependent(File, No, Names, Dependent, Precs) :-
     ;   Given == Expected
     ->  true
     ;   file_error(File, No, dependent_tasks(Given, Expected))
+    ).
+
+
+                 /*******************************
+                 *          PROCESSORS          *
+                 *******************************/
+
+%!  max_processors(-Max) is det.
+%
+%   Max (1024) is the largest number of processors that schedules,
+%   allocations, charts and `schedule.in` files may have.  A schedule
+%   never uses more processors than it has tasks, while what a schedule,
+%   its allocation and its chart cost grows with the number of
+%   processors: the bound turns an absurd count such as 10^30 into a
+%   domain error where it would otherwise exhaust memory.
+
+max_processors(1024).
+
+%!  must_be_processors(@Processors) is det.
+%
+%   Checks that Processors is a positive integer of at most
+%   max_processors/1.
+%
+%   @error type_error(positive_integer, Processors) if it is not a
+%   positive integer, domain_error(between(1, Max), Processors) if it
+%   exceeds the maximum.
+
+must_be_processors(Processors) :-
+    must_be(positive_integer, Processors),
+    max_processors(Max),
+    (   Processors =< Max
+    ->  true
+    ;   domain_error(between(1, Max), Processors)
     ).
 
 
@@ -545,23 +690,32 @@ task_graph_reason(missing_task_lines(Total, Got)) -->
     [ 'expected ~d task lines (tasks plus 2 dummies), found ~d'-[Total, Got] ].
 task_graph_reason(task_id(Expected, Id)) -->
     [ 'expected task id ~d, found ~d'-[Expected, Id] ].
-task_graph_reason(negative_time(Time)) -->
-    [ 'negative processing time ~d'-[Time] ].
 task_graph_reason(predecessor_count(NPred, Count)) -->
     [ 'announces ~d predecessors but lists ~d'-[NPred, Count] ].
 task_graph_reason(predecessor(P)) -->
     [ 'no such predecessor task: ~d'-[P] ].
+task_graph_reason(later_predecessor(Id, P)) -->
+    [ 'predecessor ~d of task ~d does not come before it \c
+       (predecessors have smaller ids)'-[P, Id] ].
+task_graph_reason(duplicate_predecessor(P)) -->
+    [ 'predecessor ~d is listed twice'-[P] ].
 task_graph_reason(dummy_time(Id, Time)) -->
     [ 'dummy task ~d must have time 0, not ~d'-[Id, Time] ].
 task_graph_reason(not_an_integer(Field)) -->
-    [ 'not an integer: "~s"'-[Field] ].
+    [ 'not an integer (decimal digits only): ~q'-[Field] ].
 task_graph_reason(missing_header_lines) -->
     [ 'expected five header lines: task list, dependent tasks, processors, \c
        time bound, task classes' ].
 task_graph_reason(not_a_term(Text)) -->
-    [ 'not a Prolog term: ~s'-[Text] ].
+    [ 'not a Prolog term: ~q'-[Text] ].
+task_graph_reason(text_after_full_stop(Rest)) -->
+    [ 'one term per line; text after the full stop: ~q'-[Rest] ].
 task_graph_reason(not_ground(Text)) -->
     [ 'variables are not allowed: ~s'-[Text] ].
+task_graph_reason(expected(processors, Value)) -->
+    !,
+    { max_processors(Max) },
+    [ 'expected the number of processors, 1 to ~d, found ~q'-[Max, Value] ].
 task_graph_reason(expected(What, Value)) -->
     [ 'expected ~w, found ~q'-[What, Value] ].
 task_graph_reason(task_class(Class)) -->
