@@ -387,8 +387,9 @@ test(messages) :-
     assertion(sub_string(T3, _, _, _, "does not know where")).
 
 %   A robot that computes between the commands of a pick holds the cell's
-%   clock: its pick takes as much simulated time as one that does not,
-%   though another thread lets time pass all the while.
+%   clock: its pick takes as much simulated time, from its first command
+%   to the end of its last, as one that does not, though another thread
+%   lets time pass all the while.
 test(pick_holds_the_clock_while_it_computes) :-
     pick_duration(rv_m1, Plain),
     pick_duration(tc_pondering_arm, Pondering),
@@ -407,11 +408,16 @@ pick_duration(Class, Seconds) :-
               ( tc_w1 :: from_cell(Cell, w1),
                 tc_mag :: [from_cell(Cell, magazine), put(tc_w1)],
                 tc_arm :: speed(9),
-                thread_create(cell_wait(Cell, 30), Waiter, []),
+                thread_create(catch(cell_wait(Cell, 100000), stop_waiting, true), Waiter, []),
                 sleep(0.01),
-                cell_time(Cell, Start),
+                cell_events(Cell, Before),
+                length(Before, From),
                 tc_arm :: pick(tc_w1),
-                cell_time(Cell, End),
+                cell_events(Cell, From, During),
+                thread_signal(Waiter, throw(stop_waiting)),
                 thread_join(Waiter, Status),
                 assertion(Status == true),
+                findall(T, member(event(T, finished(arm1, _, _)), During), Times),
+                During = [event(Start, _)|_],
+                last(Times, End),
                 Seconds is End - Start )).
