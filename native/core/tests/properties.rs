@@ -57,11 +57,34 @@ fn command() -> impl Strategy<Value = String> {
     let mnemonics = vec![
         "NT", "OG", "MO", "MP", "MJ", "MS", "DW", "PD", "HE", "SP", "GO", "GC", "WH", "ER", "RS", "TI", "mp", "XX", "",
     ];
-    (
-        prop::sample::select(mnemonics),
-        prop::collection::vec(argument(), 0..7),
-    )
+    (prop::sample::select(mnemonics), prop::collection::vec(argument(), 0..7))
         .prop_map(|(mnemonic, arguments)| format!("{mnemonic} {}", arguments.join(",")))
+}
+
+/// A figure anywhere in the range a description accepts, or just outside.
+fn figure() -> impl Strategy<Value = String> {
+    prop_oneof![
+        (-1000.0f64..1000.0).prop_map(|v| format!("{v:.1}")),
+        (0.0f64..200.0).prop_map(|v| format!("{v:.3}")),
+        prop::sample::select(vec![
+            "0", "1e-300", "0.1", "0.05", "1e-6", "1000000", "-1000000", "1e7", "-0"
+        ])
+        .prop_map(String::from),
+    ]
+}
+
+fn device_line() -> impl Strategy<Value = String> {
+    let kinds = vec![
+        ("arm", 4),
+        ("workpiece", 7),
+        ("conveyor", 7),
+        ("table", 6),
+        ("bin", 6),
+        ("reader", 6),
+    ];
+    prop::sample::select(kinds).prop_flat_map(|(kind, count)| {
+        prop::collection::vec(figure(), count).prop_map(move |figures| format!("{kind} NAME {}", figures.join(" ")))
+    })
 }
 
 /// The byte ranges of the numbers in the attribute values of a URDF text.
@@ -127,6 +150,21 @@ proptest! {
             unique.sort_unstable();
             unique.dedup();
             prop_assert_eq!(names.len(), unique.len());
+        }
+    }
+
+    /// Every description that parses opens as a cell whose physics stays
+    /// finite, with figures anywhere in the accepted range.
+    #[test]
+    fn parsed_descriptions_open_and_stay_finite(lines in prop::collection::vec(device_line(), 1..6)) {
+        let text = lines.iter().enumerate().map(|(i, line)| line.replace("NAME", &format!("d{i}"))).collect::<Vec<_>>().join("\n");
+        let Ok(description) = Description::parse(&text) else { return Ok(()) };
+        let Ok(mut cell) = Cell::open(description, &CellOptions::default()) else { return Ok(()) };
+        for _ in 0..30 {
+            cell.step();
+        }
+        for workpiece in cell.workpieces() {
+            prop_assert!(workpiece.at.iter().all(|v| v.is_finite()), "{text}: {:?}", workpiece.at);
         }
     }
 

@@ -21,6 +21,13 @@ use std::path::PathBuf;
 /// precision, and a cell of a kilometre is larger than any robot cell.
 pub const MAX_MAGNITUDE: f64 = 1.0e6;
 
+/// No size of a body may be smaller (mm): the physics runs in single
+/// precision, where a thinner body has no extent and no inertia.
+pub const MIN_SIZE: f64 = 0.1;
+
+/// No workpiece may be lighter (kg): a milligram.
+pub const MIN_MASS: f64 = 1.0e-6;
+
 /// An axis-aligned box in cell coordinates (mm).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
@@ -168,8 +175,10 @@ impl Description {
             }
             "workpiece" => {
                 let [width, depth, height, mass, x, y, z] = fields.numbers()?;
-                if width <= 0.0 || depth <= 0.0 || height <= 0.0 || mass <= 0.0 {
-                    return Err(format!("workpiece {name}: size and mass must be positive"));
+                if width < MIN_SIZE || depth < MIN_SIZE || height < MIN_SIZE || mass < MIN_MASS {
+                    return Err(format!(
+                        "workpiece {name}: sizes must be at least {MIN_SIZE} mm and the mass at least {MIN_MASS} kg"
+                    ));
                 }
                 let barcode = fields.rest().unwrap_or_default().to_string();
                 self.workpieces.push(WorkpieceSpec {
@@ -182,9 +191,9 @@ impl Description {
             }
             "conveyor" => {
                 let [x1, y1, x2, y2, height, width, speed] = fields.numbers()?;
-                if width <= 0.0 || (x1 == x2 && y1 == y2) {
+                if width < MIN_SIZE || (x1 - x2).hypot(y1 - y2) < MIN_SIZE {
                     return Err(format!(
-                        "conveyor {name}: needs a positive width and two different ends"
+                        "conveyor {name}: needs a width and a length of at least {MIN_SIZE} mm"
                     ));
                 }
                 self.conveyors.push(ConveyorSpec {
@@ -275,8 +284,8 @@ impl<'a> Fields<'a> {
     fn bounds(&mut self, name: &str) -> Result<Bounds, String> {
         let [x1, y1, z1, x2, y2, z2] = self.numbers()?;
         let bounds = Bounds::from_corners([x1, y1, z1], [x2, y2, z2]);
-        if (0..3).any(|axis| bounds.max[axis] - bounds.min[axis] <= 0.0) {
-            return Err(format!("{name}: the box must have a positive size on every axis"));
+        if (0..3).any(|axis| bounds.max[axis] - bounds.min[axis] < MIN_SIZE) {
+            return Err(format!("{name}: the box must be at least {MIN_SIZE} mm on every axis"));
         }
         Ok(bounds)
     }
