@@ -554,6 +554,18 @@ test(infinite_wait, [error(domain_error(cell_wait, _), _)]) :-
     X is inf,
     with_cell(default, [], C, cell_wait(C, X)).
 
+test(seed_beyond_64_bits, [error(domain_error(cell_seed, X))]) :-
+    X is 10^30,
+    cell_open(default, _, [seed(X)]).
+
+test(wait_beyond_floats, [error(domain_error(finite_float, X))]) :-
+    X is 10^400,
+    with_cell(default, [], C, cell_wait(C, X)).
+
+test(event_index_beyond_64_bits, [error(domain_error(cell_event_index, X))]) :-
+    X is 10^30,
+    with_cell(default, [], C, cell_events(C, X, _)).
+
 test(command_as_codes, [R == "160.0,0.0,371.0,-90.0,0.0"]) :-
     with_cell(default, [], C, cell_command(C, arm1, `WH`, R)).
 

@@ -8,6 +8,7 @@
 //! with it an emergency stop) interrupts a command: the arm stops there.
 
 use crate::cell_text;
+use crate::terms::{raise, read_count, read_float};
 use proloop_core::cell::description::Description;
 use proloop_core::cell::reader::Faults;
 use proloop_core::cell::shared::{SharedCell, TimeMode, WaitError};
@@ -125,10 +126,10 @@ predicates! {
     /// the default number of events.
     semidet fn cell_open_native(context, lines_term, factor_term, seed_term, trace_term, log_term, id_term) {
         let lines = text(lines_term)?;
-        let factor: f64 = factor_term.get_ex()?;
-        let seed: u64 = seed_term.get_ex()?;
+        let factor = read_float(factor_term.term_ptr()).or_else(|fault| raise(context, fault))?;
+        let seed = read_count(seed_term.term_ptr(), "cell_seed").or_else(|fault| raise(context, fault))?;
         let trace = text(trace_term)?;
-        let event_log = match log_term.get_ex::<u64>()? {
+        let event_log = match read_count(log_term.term_ptr(), "cell_event_log").or_else(|fault| raise(context, fault))? {
             0 => DEFAULT_EVENT_LOG,
             // Beyond usize the check in `Cell::open` refuses it as too large.
             n => usize::try_from(n).unwrap_or(usize::MAX),
@@ -223,7 +224,7 @@ predicates! {
 
     semidet fn cell_wait_native(context, id_term, seconds_term) {
         let (id, cell) = lookup(context, id_term)?;
-        let seconds: f64 = seconds_term.get_ex()?;
+        let seconds = read_float(seconds_term.term_ptr()).or_else(|fault| raise(context, fault))?;
         match cell.wait(driver(), seconds, &mut keep_waiting) {
             Ok(()) => Ok(()),
             Err(error) => raise_wait_error(context, error, id, seconds_term),
@@ -233,7 +234,7 @@ predicates! {
     /// cell_events_native(+Id, +From, -Text): the events from index From
     /// on, led by `discarded(N)` for the N of them the log no longer keeps.
     semidet fn cell_events_native(context, id_term, from_term, text_term) {
-        let from: u64 = from_term.get_ex()?;
+        let from = read_count(from_term.term_ptr(), "cell_event_index").or_else(|fault| raise(context, fault))?;
         let events = with_cell(context, id_term, id_term, |cell| {
             let events = cell.events();
             let dropped = cell.events_dropped();
@@ -287,7 +288,7 @@ predicates! {
 
     semidet fn cell_set_conveyor_native(context, id_term, name_term, speed_term) {
         let name = atom_name(name_term)?;
-        let speed: f64 = speed_term.get_ex()?;
+        let speed = read_float(speed_term.term_ptr()).or_else(|fault| raise(context, fault))?;
         with_cell(context, id_term, name_term, |cell| cell.set_conveyor_speed(&name, speed))
     }
 

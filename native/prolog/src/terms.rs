@@ -230,6 +230,44 @@ pub fn unify_list<T>(list: term_t, items: &[T], mut write: impl FnMut(term_t, &T
     }
 }
 
+/// Reads a number as a finite float: an integer beyond the range of a
+/// float, NaN and the infinities are `NotFinite`.
+pub fn read_float(term: term_t) -> Result<f64, Fault> {
+    let mut value = 0.0;
+    unsafe {
+        if fli::PL_get_float(term, &mut value) == 0 {
+            return Err(if fli::PL_is_variable(term) != 0 {
+                Fault::Instantiation
+            } else if fli::PL_is_integer(term) != 0 {
+                Fault::NotFinite(term)
+            } else {
+                Fault::NotNumber(term)
+            });
+        }
+    }
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Fault::NotFinite(term))
+    }
+}
+
+/// Reads a non-negative integer that fits 64 bits; a larger one is
+/// outside `domain`, whose check would refuse it anyway.
+pub fn read_count(term: term_t, domain: &'static str) -> Result<u64, Fault> {
+    let mut value = 0u64;
+    unsafe {
+        if fli::PL_get_uint64(term, &mut value) != 0 {
+            return Ok(value);
+        }
+        Err(if fli::PL_is_variable(term) != 0 {
+            Fault::Instantiation
+        } else {
+            Fault::Malformed { domain, culprit: term }
+        })
+    }
+}
+
 /// Unifies `term` with an atom.
 pub fn unify_atom(term: term_t, atom: &KnownAtom) -> bool {
     unsafe { fli::PL_unify_atom(term, atom.get()) != 0 }
