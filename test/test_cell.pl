@@ -550,7 +550,7 @@ test(slow_realtime_is_a_cell) :-
 test(endless_wait, [error(domain_error(cell_wait, _), _)]) :-
     with_cell(default, [], C, cell_wait(C, 1.0e300)).
 
-test(infinite_wait, [error(domain_error(cell_wait, _), _)]) :-
+test(infinite_wait, [error(domain_error(finite_float, _))]) :-
     X is inf,
     with_cell(default, [], C, cell_wait(C, X)).
 
