@@ -752,5 +752,12 @@ box_line(Kind, Name, Box, Line) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(existence_error(cell, Cell), _)) -->
+%   Only PROLoop's own handles: an unbound formal or another library's
+%   existence_error(cell, _) keeps its standard message.
+prolog:message(error(Formal, _)) -->
+    { nonvar(Formal),
+      Formal = existence_error(cell, Cell),
+      nonvar(Cell),
+      Cell = cell(_)
+    },
     [ 'PROLoop cell ~p is not open (closed, or never opened)'-[Cell] ].

@@ -716,20 +716,26 @@ slab(From-To-B1-B2, Low0-High0, Low-High) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(rvm1_error(Robot, State, Command), _)) -->
+%   The formal term must be bound: print_message(error, error(_, _))
+%   is not one of these.
+prolog:message(error(Formal, Context)) -->
+    { nonvar(Formal) },
+    robot_message(Formal, Context).
+
+robot_message(rvm1_error(Robot, State, Command), _) -->
     [ '~q: the RV-M1 controller answered error state ~w '-[Robot, State] ],
     rvm1_state(State),
     [ ' after ~q'-[Command] ].
-prolog:message(error(existence_error(workpiece_location, Workpiece), _)) -->
+robot_message(existence_error(workpiece_location, Workpiece), _) -->
     [ 'the model does not know where ~q is (set its `at`)'-[Workpiece] ].
-prolog:message(error(existence_error(held_workpiece, Robot), Context)) -->
+robot_message(existence_error(held_workpiece, Robot), Context) -->
     { nonvar(Context), Context = place(Target) },
     [ '~q cannot place anything at ~q: it holds no workpiece'-[Robot, Target] ].
-prolog:message(error(failed_task(Task, Action), Robot)) -->
+robot_message(failed_task(Task, Action), Robot) -->
     [ '~q failed task ~q: ~q failed'-[Robot, Task, Action] ].
-prolog:message(error(existence_error(completed_task, Task), _)) -->
+robot_message(existence_error(completed_task, Task), _) -->
     [ 'the plan stopped: its task ~q failed'-[Task] ].
-prolog:message(error(domain_error(rvm1_device, Device), Robot)) -->
+robot_message(domain_error(rvm1_device, Device), Robot) -->
     { atom(Robot) },
     [ '~q drives an RV-M1, but its port is connected to ~q, not an arm(Cell, Arm)'-
       [Robot, Device] ].
