@@ -10,6 +10,8 @@
 :- use_module(library(time), [call_with_time_limit/2]).
 :- use_module(library(proloop)).
 :- use_module(programs/concurrent_robots).
+:- use_module(programs/waiting_robots).
+:- use_module(lib/section_waits).
 :- discontiguous test/1, test/2.
 
 with_queues(Queues, Goal) :-
@@ -212,6 +214,19 @@ wait_thread_count_at_most(N, Tries) :-
     ;   true
     ).
 
+%   Each message tells which one ran before it.  Posting and syncing cost
+%   the same per list however many are outstanding, so this takes seconds;
+%   the limit only turns a cost that grows with them into a failure.
+test(hundred_thousand_posts_one_sync, [true(Previous == Expected)]) :-
+    setup_call_cleanup(waiting_robot :: create(wr_counted, none),
+                       call_with_time_limit(120,
+                                            ( numlist(1, 100000, Ns),
+                                              maplist([N, P]>>(wr_counted :<<: next(N, P)),
+                                                      Ns, Previous),
+                                              sync )),
+                       wr_counted :: destroy),
+    numlist(0, 99999, Expected).
+
 test(unknown_receiver, [throws(error(existence_error(object, nobody), _))]) :-
     nobody :<<: echo(a, _).
 
@@ -229,6 +244,111 @@ wait_errors(N, Tries) :-
     ->  sleep(0.001), T1 is Tries - 1, wait_errors(N, T1)
     ;   fail
     ).
+
+%   What objects may hold while they exist: atoms, flags, message queues,
+%   mutexes, threads and the dynamic facts of PROLoop's modules.
+resources(resources(Atoms, Flags, Queues, Mutexes, Threads, Facts)) :-
+    garbage_collect,
+    garbage_collect_clauses,
+    garbage_collect_atoms,
+    statistics(atoms, Atoms),
+    aggregate_all(count, current_flag(_), Flags),
+    aggregate_all(count, message_queue_property(_, size(_)), Queues),
+    aggregate_all(count, mutex_property(_, status(_)), Mutexes),
+    aggregate_all(count, thread_property(_, status(running)), Threads),
+    aggregate_all(sum(N),
+                  ( current_module(M),
+                    sub_atom(M, 0, _, _, proloop_),
+                    current_predicate(M:Name/Arity),
+                    functor(Head, Name, Arity),
+                    predicate_property(M:Head, dynamic),
+                    \+ predicate_property(M:Head, imported_from(_)),
+                    predicate_property(M:Head, number_of_clauses(N)) ),
+                  Facts).
+
+%   Creates Count objects, sends each a PAR_II list that takes its lock
+%   and answers, syncs and destroys them all.  Runs under \+ \+, so
+%   that only what PROLoop keeps can hold the objects' names.
+object_cycle(Count) :-
+    \+ \+ ( numlist(1, Count, Is),
+            maplist([I, Name]>>format(atom(Name), 'tc_cycled_~d', [I]), Is, Names),
+            forall(member(Name, Names), fresh_worker(Name)),
+            maplist([Name, Y]>>(Name :<<: [increment, echo(Name, Y)]), Names, Ys),
+            sync,
+            assertion(Ys == Names),
+            forall(member(Name, Names), Name :: destroy) ).
+
+%   Mailbox threads end, and destroy their queues, after their objects,
+%   and what an ended thread referred to goes some time after it: polls,
+%   a thousand times at most, until Resources are within those of Before
+%   (allowing a fixed slack of atoms), and gives the last ones otherwise.
+settled_resources(Before, Resources) :-
+    between(1, 1000, _),
+    resources(Resources),
+    (   within(Before, Resources)
+    ->  !
+    ;   sleep(0.01),
+        fail
+    ).
+settled_resources(_, Resources) :-
+    resources(Resources).
+
+within(resources(Atoms0, Flags0, Queues0, Mutexes0, Threads0, Facts0),
+       resources(Atoms, Flags, Queues, Mutexes, Threads, Facts)) :-
+    Atoms =< Atoms0 + 100,
+    Flags =< Flags0,
+    Queues =< Queues0,
+    Mutexes =< Mutexes0,
+    Threads =< Threads0,
+    Facts =< Facts0.
+
+:- begin_tests(object_lifecycle).
+
+test(create_destroy_cycle_leaves_nothing_behind) :-
+    object_cycle(10),
+    resources(Before),
+    object_cycle(2000),
+    settled_resources(Before, After),
+    Before = resources(Atoms0, Flags0, Queues0, Mutexes0, Threads0, Facts0),
+    After = resources(Atoms, Flags, Queues, Mutexes, Threads, Facts),
+    assertion(Atoms =< Atoms0 + 100),
+    assertion(Flags =< Flags0),
+    assertion(Queues =< Queues0),
+    assertion(Mutexes =< Mutexes0),
+    assertion(Threads =< Threads0),
+    assertion(Facts =< Facts0).
+
+:- end_tests(object_lifecycle).
+
+:- begin_tests(wait_for_graph).
+
+%   A method holds a section while its PAR_I jobs need it: one of the
+%   waiters raises proloop_deadlock, a job or the method.  A time-out
+%   fails the test.
+test(par_i_deadlock_detected) :-
+    thread_self(Me),
+    catch(call_with_time_limit(10, wr_1 :: job), E, true),
+    assertion(( E = proloop_deadlock([waits(W, wr_buffer, Me), waits(Me, job(step), W)])
+              ; E = proloop_deadlock([waits(Me, job(step), W), waits(W, wr_buffer, Me)])
+              )).
+
+%   A sender holds a section and syncs on a list that waits for it.
+test(sync_deadlock_detected) :-
+    thread_self(Me),
+    catch(call_with_time_limit(10,
+                               with_critical_section(wr_buffer,
+                                                     ( wr_1 :<<: step,
+                                                       wait_until_waiters(wr_buffer, 1),
+                                                       sync ))),
+          E, true),
+    sync,
+    assertion(E = proloop_deadlock([waits(Me, sync(wr_1), T), waits(T, wr_buffer, Me)])).
+
+test(section_released_after_deadlock, [true(Holder-Waiting == none-[])]) :-
+    catch(call_with_time_limit(10, wr_1 :: job), _, true),
+    critical_queue(wr_buffer, Holder, Waiting).
+
+:- end_tests(wait_for_graph).
 
 :- begin_tests(par_iii).
 

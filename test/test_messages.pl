@@ -189,6 +189,26 @@ test(super_text) :-
     has_text(proloop_objects:send_super(cr_robot, fly, cr_robot_1),
              "super of cr_robot_1 (class cr_robot) does not understand fly/0").
 
+%   Errors that are not PROLoop's (an unbound context, another library's
+%   context, an unbound formal) keep the messages they have without
+%   library(proloop).
+test(foreign_errors_keep_their_messages) :-
+    forall(member(Goal, [ must_be(positive_integer, _),
+                          must_be(list, foo),
+                          must_be(callable, 3),
+                          name_server(42),
+                          atom_length(_, _),
+                          throw(error(type_error(list, foo), context(foo/1, _))),
+                          throw(error(existence_error(object, x), object(x, y, z))),
+                          throw(error(_, object(a, unknown, m))),
+                          throw(error(_, _))
+                        ]),
+           ( error_text(Goal, Text),
+             assertion(\+ sub_string(Text, _, _, _, "Receiver")),
+             assertion(\+ sub_string(Text, _, _, _, "Message")),
+             assertion(\+ sub_string(Text, _, _, _, "an instance of")),
+             assertion(\+ sub_string(Text, _, _, _, "Unknown object")) )).
+
 :- end_tests(send_error_messages).
 
 :- begin_tests(compiled_sends).

@@ -197,6 +197,16 @@ test(unknown_variable_message,
      [true(sub_string(Text, _, _, _, "cr_robot_1 (an instance of cr_arm) has no instance variable tool"))]) :-
     catch(cr_robot_1 :: get_val(tool, _), E, true),
     message_text(E, Text).
+test(failed_set_val_keeps_old_value,
+     [ setup(cr_arm :: create(to_cyclic, none)),
+       cleanup(to_cyclic :: destroy),
+       true(P-Q == 10-10)
+     ]) :-
+    X = f(X),
+    catch(to_cyclic :: set_val(pos_nr1, X), error(_, _), true),
+    to_cyclic :: get_val(pos_nr1, P),
+    catch(to_cyclic :: set_val(pos_nr1, X), error(_, _), true),
+    to_cyclic :: get_val(pos_nr1, Q).
 
 :- end_tests(instance_variables).
 

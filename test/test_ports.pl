@@ -22,6 +22,11 @@ message_text(Term, Text) :-
     phrase('$messages':translate_message(Term), Lines),
     with_output_to(string(Text), print_message_lines(current_output, '', Lines)).
 
+error_text(Goal, Text) :-
+    catch(Goal, E, true),
+    nonvar(E),
+    message_text(E, Text).
+
 %   with_default_cell(-Cell, :Goal) runs Goal with the default cell open
 %   and every port free, and frees them and closes the cell afterwards.
 with_default_cell(Cell, Goal) :-
@@ -176,15 +181,37 @@ test(stream_device, [Reply == "WH"]) :-
                        ( disconnect_port(2), close(In), close(Out) )).
 
 test(messages) :-
-    message_text(error(domain_error(port, 5), _), T1),
+    error_text(connect_port(5, stream(user_input, user_output)), T1),
     assertion(sub_string(T1, _, _, _, "1..4")),
+    error_text(tp_device :: create(tp_bad_port, 7), T1a),
+    assertion(sub_string(T1a, _, _, _, "1..4")),
+    error_text(connect_port(1, printer(lp0)), T1b),
+    assertion(sub_string(T1b, _, _, _, "is not a device")),
     message_text(error(existence_error(port, r), port(r, none)), T2),
     assertion(sub_string(T2, _, _, _, "has no port")),
     message_text(error(existence_error(port_connection, 2), port(r, 2)), T3),
     assertion(sub_string(T3, _, _, _, "not connected")),
     message_text(error(permission_error(connect, port, 1), connected_to(arm(c, a))), T4),
     assertion(sub_string(T4, _, _, _, "disconnect_port/1")),
-    message_text(error(existence_error(robot_reply, 1), _), T5),
-    assertion(sub_string(T5, _, _, _, "no reply waiting")).
+    with_default_cell(Cell,
+                      ( connect_port(1, arm(Cell, arm1)),
+                        with_instance(tp_silent2, 1, error_text(tp_silent2 :: receive(_), T5)) )),
+    assertion(sub_string(T5, _, _, _, "no reply waiting on port 1 of tp_silent2")).
+
+%   Errors of the same formal terms raised elsewhere, without a port
+%   context, keep their standard messages.
+test(foreign_errors_keep_their_messages) :-
+    forall(member(E, [ error(domain_error(port, 5), _),
+                       error(domain_error(port, 5), context(tcp_connect/2, _)),
+                       error(domain_error(port_device, x), _),
+                       error(existence_error(robot_reply, 1), _),
+                       error(domain_error(reader_command, "WH"), _),
+                       error(_, port(1))
+                     ]),
+           ( message_text(E, Text),
+             assertion(\+ sub_string(Text, _, _, _, "1..4")),
+             assertion(\+ sub_string(Text, _, _, _, "is not a device")),
+             assertion(\+ sub_string(Text, _, _, _, "no reply waiting")),
+             assertion(\+ sub_string(Text, _, _, _, "understands only")) )).
 
 :- end_tests(ports).

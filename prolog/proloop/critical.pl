@@ -7,12 +7,14 @@
             leave/1,                    % +Name
             with_critical_section/2,    % +Sections, :Goal
             with_critical_section/3,    % +Sections, :Goal, +Options
-            critical_queue/3            % +Name, -Holder, -Waiting
+            critical_queue/3,           % +Name, -Holder, -Waiting
+            begin_wait/1                % :Record
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(option)).
+:- use_module(library(assoc)).
 :- use_module(deadline).
 
 /** <module> Critical sections for robots that share a workspace
@@ -29,9 +31,18 @@ holding sections releases them as it ends.  with_critical_section/2
 acquires several sections in one global order (the standard order of their
 names), which makes programs that only use it free of deadlock, and releases
 them however its goal ends: success, failure, exception or cancellation of
-the thread.  Programs that nest enter/1 calls by hand can still build a
-cycle of waiters; the request that would close the cycle raises
-proloop_deadlock(Cycle) instead of waiting forever.
+the thread.  Programs that nest enter/1 calls by hand, or that wait
+holding a section for work that needs it (a PAR_I job, a PAR_II list),
+can still build a cycle of waiters; the wait that would close the cycle
+raises proloop_deadlock(Cycle) instead of waiting forever.
+
+The cycles are found in a wait-for graph of threads: a thread waiting
+for a section waits for its holder, and the hook thread_wait/3 adds the
+waits of the other blocking calls of PROLoop (a PAR_I caller waits for
+the workers running its jobs, a syncing sender for the mailbox threads
+running or about to run its lists).  Every wait that adds edges to the
+graph is checked under one lock (begin_wait/1), so of two waits that
+close a cycle together the later one sees it.
 
 Every blocking call has a timeout form and raises `time_limit_exceeded`
 when it runs out.  The flag `proloop_timeout` (`infinite` or seconds) is
@@ -41,7 +52,8 @@ the timeout of the forms without one.
 :- meta_predicate
     enter(+, +, :),
     with_critical_section(+, 0),
-    with_critical_section(+, 0, +).
+    with_critical_section(+, 0, +),
+    begin_wait(0).
 
 % section_(Name, Options): a declared section.
 % holder_(Name, Thread, Depth): Thread holds Name, entered Depth times.
@@ -110,7 +122,9 @@ current_critical_section(Name, Options) :-
 %   @error existence_error(critical_section, Name) if Name is not declared
 %   @error time_limit_exceeded if the flag's timeout runs out
 %   @error proloop_deadlock(Cycle) if waiting would close a cycle of
-%   waiters; Cycle is a list of waits(Thread, Section, Holder)
+%   waiters; Cycle is a list of waits(Thread, What, Thread2): Thread
+%   waits for the section What held by Thread2, for the job job(Template)
+%   run by Thread2 or for a list sync(Receiver) run by Thread2
 
 enter(Name) :-
     default_timeout(Timeout),
@@ -252,7 +266,7 @@ request_held(Name, Holder, Me, Outcome) :-
         retractall(holder_(Name, Holder, _)),
         hand_over(Name),
         request(Name, Me, Outcome)
-    ;   wait_cycle(Holder, Me, [waits(Me, Name, Holder)], Cycle)
+    ;   wait_cycle([waits(Me, Name, Holder)], Me, Cycle)
     ->  Outcome = deadlock(Cycle)
     ;   flag(proloop_critical_request, Seq, Seq + 1),
         message_queue_create(Queue),
@@ -263,22 +277,65 @@ request_held(Name, Holder, Me, Outcome) :-
 alive(Thread) :-
     catch(thread_property(Thread, status(running)), _, fail).
 
-%   wait_cycle(+Thread, +Me, +Path, -Cycle): following what Thread waits
-%   for, and who holds that, leads back to Me.  Each thread waits for at
-%   most one section, so the walk is a chain; Path guards against a cycle
-%   that does not pass through Me.
+%   wait_cycle(+Steps, +Me, -Cycle): following one of the waits Steps of
+%   Me through what each thread waits for leads back to Me.  A thread may
+%   wait for several others (the workers of its PAR_I jobs), so this is a
+%   depth-first search of the graph, each thread searched once.
 
-wait_cycle(Thread, Me, Path, Cycle) :-
-    request_(Section, _, Thread, _),
-    holder_(Section, Holder, _),
-    Step = waits(Thread, Section, Holder),
-    (   Holder == Me
-    ->  append(Path, [Step], Cycle)
-    ;   memberchk(waits(Holder, _, _), Path)
-    ->  fail
-    ;   append(Path, [Step], Path1),
-        wait_cycle(Holder, Me, Path1, Cycle)
+wait_cycle(Steps, Me, Cycle) :-
+    maplist(one_step_path, Steps, Paths),
+    empty_assoc(Visited),
+    search_cycle(Paths, Me, Visited, Cycle).
+
+one_step_path(Step, [Step]).
+
+search_cycle([Path|Paths], Me, Visited, Cycle) :-
+    Path = [waits(_, _, Thread)|_],
+    (   Thread == Me
+    ->  reverse(Path, Cycle)
+    ;   get_assoc(Thread, Visited, _)
+    ->  search_cycle(Paths, Me, Visited, Cycle)
+    ;   put_assoc(Thread, Visited, true, Visited1),
+        findall([waits(Thread, What, Next)|Path], waits_for(Thread, What, Next), Longer),
+        append(Longer, Paths, Paths1),
+        search_cycle(Paths1, Me, Visited1, Cycle)
     ).
+
+waits_for(Thread, Section, Holder) :-
+    request_(Section, _, Thread, _),
+    holder_(Section, Holder, _).
+waits_for(Thread, What, Target) :-
+    thread_wait(Thread, What, Target).
+
+%!  thread_wait(?Thread, ?What, ?Target) is nondet.
+%
+%   Multifile hook: Thread is blocked until thread Target has done What
+%   for it.  The modules whose calls block define it (PAR_I jobs in
+%   library(proloop/workers), PAR_II lists in library(proloop/mailbox));
+%   an edge must hold only while the wait is real, so that a cycle in the
+%   graph is a deadlock.
+
+:- multifile thread_wait/3.
+
+%!  begin_wait(:Record) is det.
+%
+%   Runs Record once, which records a wait of the calling thread that
+%   thread_wait/3 reports, atomically with the deadlock check: if the
+%   calling thread now waits, through the graph, for itself, the wait
+%   must not begin.  Undoing Record when the wait ends (or raises) is the
+%   caller's task.
+%
+%   @error proloop_deadlock(Cycle) if the wait would close a cycle
+
+begin_wait(Record) :-
+    thread_self(Me),
+    with_mutex(proloop_critical,
+               ( once(Record),
+                 findall(waits(Me, What, Target), waits_for(Me, What, Target), Steps),
+                 (   wait_cycle(Steps, Me, Cycle)
+                 ->  throw(proloop_deadlock(Cycle))
+                 ;   true
+                 ) )).
 
 %   Whatever ended the wait, a request still queued is withdrawn, and a
 %   grant that arrived while the waiter was being cancelled is passed on,
@@ -429,12 +486,23 @@ critical_queue(Name, Holder, Waiting) :-
 :- multifile prolog:message//1.
 
 prolog:message(proloop_deadlock(Cycle)) -->
-    [ 'Deadlock between critical sections: '-[] ],
+    { is_list(Cycle) },
+    [ 'Deadlock: a cycle of threads waiting for each other:'-[] ],
     cycle_steps(Cycle).
 prolog:message(proloop_critical(holder_died(Name, Thread))) -->
     [ 'Critical section ~q: holder ~q ended without leaving it; passed on'-[Name, Thread] ].
 
 cycle_steps([]) --> [].
-cycle_steps([waits(Thread, Section, Holder)|Steps]) -->
-    [ nl, '    ~q waits for ~q, held by ~q'-[Thread, Section, Holder] ],
+cycle_steps([waits(Thread, What, Target)|Steps]) -->
+    [ nl, '    ~q waits for '-[Thread] ],
+    waited_for(What, Target),
     cycle_steps(Steps).
+
+waited_for(job(Template), Worker) -->
+    !,
+    [ 'its job ~q, run by ~q'-[Template, Worker] ].
+waited_for(sync(Receiver), Thread) -->
+    !,
+    [ 'its list to ~q, run by ~q'-[Receiver, Thread] ].
+waited_for(Section, Holder) -->
+    [ 'section ~q, held by ~q'-[Section, Holder] ].

@@ -207,8 +207,25 @@ receiver_error(Formal, Receiver, Message) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(Formal, object(Receiver, Kind, Message))) -->
+% Only an error raised by receiver_error/3 is PROLoop's to explain: the
+% head must not bind an unbound context or formal of somebody else's.
+prolog:message(error(Formal, Context)) -->
+    { nonvar(Formal),
+      nonvar(Context),
+      Context = object(Receiver, Kind, Message),
+      receiver_kind(Kind)
+    },
     receiver_problem(Formal, Receiver, Kind, Message).
+
+receiver_kind(Kind) :-
+    nonvar(Kind),
+    receiver_kind_(Kind),
+    !.
+
+receiver_kind_(class).
+receiver_kind_(unknown).
+receiver_kind_(instance(_)).
+receiver_kind_(super(_)).
 
 receiver_problem(existence_error(method, Name/Arity), Receiver, Kind, _) -->
     receiver(Receiver, Kind),

@@ -3,14 +3,17 @@
             sync/0,
             sync/1,                     % +Timeout
             sync_activation/1,          % :Goal
+            activation_result/3,        % :Goal, ?Template, -Result
             close_mailbox/1,            % +Receiver
             cancel_all_mailboxes/1      % +Reason
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
-:- use_module(library(pairs)).
 :- use_module(deadline).
+:- use_module(names, [name_entry/3]).
+:- use_module(dispatch, [receiver_error/3]).
+:- use_module(critical, [begin_wait/1]).
 
 /** <module> Mailboxes: PAR_II delivery and sync
 
@@ -18,7 +21,8 @@ Every object that receives a posted list of messages gets a mailbox: a
 message queue served by a persistent thread of its own, which runs the
 lists in the order they arrive.  So the lists one sender posts to one
 receiver run one after another, in order, and different receivers run
-at the same time.
+at the same time.  The thread ends and the queue goes when the object is
+destroyed (close_mailbox/1).
 
 A sender keeps the lists it posted and has not synced yet.  sync/0 waits
 for them and unifies each instantiated copy with the sender's term: this
@@ -27,135 +31,223 @@ another process.  A sender that waits never waits for a list that nobody
 is running: when the receiver's thread is busy (with another list, or
 with the very activation that posted and now syncs, as when an object
 sends to itself), the sender takes its own lists still queued there and
-runs them itself, in order, after those the receiver already took.
+runs them itself, in order, after those the receiver already took.  A
+sender that waits for a receiver that waits, through critical sections
+or other waits, for the sender is a deadlock: it is found in the wait-for
+graph of library(proloop/critical) and raised as proloop_deadlock(Cycle).
 
 Method activations that post lists sync them before they return
 (sync_activation/1), so a method's results are never lost; every job of
-a mailbox or of the worker pool runs as an activation of its own.
+a mailbox or of the worker pool runs as an activation of its own
+(activation_result/3).
+
+Posting a list costs the same however many lists are outstanding, and a
+sync costs the same for each list it settles: the bookkeeping is indexed
+facts and a result array, never a list that each post or answer copies or
+scans.
 */
 
 :- meta_predicate
     post(+, ?, 0),
-    sync_activation(0).
+    sync_activation(0),
+    activation_result(0, ?, -).
+
+% The lists a thread has posted and not settled are numbered by that
+% thread: their local numbers.  The lists of the current activation are
+% those numbered from '$proloop_start' up to, not including,
+% '$proloop_next' (non-backtrackable global variables, 0 when unset).
+% An activation begins after every list of the activations around it, so
+% each activation's lists are a range, the innermost one last.  When an
+% activation fails or raises, its lists join the caller's range (the
+% start goes back to the caller's); when a sync settles a range, the next
+% number goes back to its start.  So a range never has holes, and the
+% numbers stay small.
+%
+% Thread-local:
+%   - request_(Local, Id, Queue, Receiver, Thread): the outstanding list
+%     Local, posted as request Id to the mailbox Queue of Receiver, served
+%     by Thread.  Asserted newest first, so that the lists to one queue
+%     come newest first.
+%   - parked_(Local, Record): the answer of list Local, received or
+%     computed before the sync that settles it (by an inner activation's
+%     sync, or by a sync that was interrupted).  The term Id-Result is in
+%     the recorded database, which holds any term, cyclic ones too.
+%
+% Backtrackable global variable '$proloop_templates': the sender's terms
+% of the current activation, t(Local, Id, Template) in an open list
+% q(Front, Tail), in the order posted, that sync/0 unifies with the
+% results.  A template that backtracking took away has nobody left to
+% receive bindings; its list is still waited for.  Id tells a template
+% from that of a list settled before under the same number.
+
+:- thread_local
+    request_/5,
+    parked_/2.
+
+% Shared:
+%   - mailbox_(Receiver, Queue, Thread): the mailbox of Receiver.
+%   - queued_(Id, Queue, ReplyTo, Job): a list not yet taken.  It is run
+%     by whoever retracts it first: the mailbox thread, or its sender
+%     taking it back.  Only the mailbox thread ever reads its queue: a
+%     second reader of a queue with a waiting reader can block in
+%     SWI-Prolog 9.0.4.
+%   - running_(Queue, Id): the thread of Queue is running request Id, or
+%     about to take it.  A list is queued or running until its answer
+%     goes, which is what the wait-for graph relies on.
+%   - awaiting_(Sender, Id, Receiver, Thread): Sender waits in sync for
+%     request Id, and the lists it posted before to Receiver.
 
 :- dynamic
-    mailbox_/4,                         % Receiver, Queue, Thread, BusyFlag
-    queued_/4.                          % Id, Queue, Sender, Job
+    mailbox_/3,
+    queued_/4,
+    running_/2,
+    awaiting_/4.
 
-% A request is run by whoever first retracts its queued_/4 fact: the
-% mailbox thread when it takes the message, or the sender that takes it
-% back in sync/0.  Only the mailbox thread ever reads its queue: a second
-% reader of a queue with a waiting reader can block in SWI-Prolog 9.0.4.
-
-% What a sender has posted and not synced is kept in thread-local global
-% variables:
-%
-%   - '$proloop_pending' (non-backtrackable): the requests of the current
-%     activation, request(Id, Queue, Busy), newest first.  Posts made
-%     inside forall/2, findall/3 or a failed branch are still waited for.
-%   - '$proloop_enclosing' (non-backtrackable): the pending requests of
-%     the enclosing activations of this thread, innermost first.  A sync
-%     that runs its own lists must first let the older lists of the same
-%     thread to the same receiver run.
-%   - '$proloop_templates' (backtrackable): Id-Template pairs, the
-%     sender's terms, variables and all, that sync/0 unifies with the
-%     results.  A template that backtracking took away has no one left to
-%     receive bindings; its request is still waited for and checked.
-%   - '$proloop_answered' (non-backtrackable): Id-Result of requests that
-%     an inner sync or a sync that timed out already received.
-
-global(Name, Value) :-
+counter(Name, Value) :-
     (   nb_current(Name, Value0)
     ->  Value = Value0
-    ;   Value = []
+    ;   Value = 0
     ).
 
-pending(Requests) :-
-    global('$proloop_pending', Requests).
+templates(Templates) :-
+    (   nb_current('$proloop_templates', Templates0),
+        Templates0 = q(_, _)
+    ->  Templates = Templates0
+    ;   Templates = q(Empty, Empty)
+    ).
+
+fresh_templates :-
+    b_setval('$proloop_templates', q(Empty, Empty)).
 
 %!  post(+Receiver, ?Template, :Goal) is det.
 %
 %   Posts Goal to the mailbox of Receiver and records it as outstanding
 %   for the calling sender.  The mailbox runs a copy of Template-Goal
 %   once; the next sync/0 unifies Template with the instantiated copy
-%   (or fails, or raises, as Goal did).
+%   (or fails, or raises, as Goal did).  A Goal that cannot be copied (a
+%   cyclic term) raises before anything is posted.
+%
+%   @error existence_error(object, Receiver) if Receiver has gone
 
 post(Receiver, Template, Goal) :-
-    flag(proloop_request, Id, Id + 1),
     thread_self(Me),
-    pending(Requests),
-    % Looking the mailbox up and sending run under the lock that
-    % close_mailbox/1 takes, so no list reaches a mailbox that is closing.
+    sig_atomic(post_request(Receiver, Me, Template-Goal, Local, Id)),
+    templates(q(Front, [t(Local, Id, Template)|Tail])),
+    b_setval('$proloop_templates', q(Front, Tail)).
+
+% Sending and recording are one step that no signal interrupts.  Looking
+% the mailbox up and sending run under the lock that close_mailbox/1
+% takes, so no list reaches a mailbox that is closing.
+post_request(Receiver, Me, Job, Local, Id) :-
+    counter('$proloop_next', Local),
+    flag(proloop_request, Id, Id + 1),
     with_mutex(proloop_mailbox,
-               ( mailbox(Receiver, Queue, Busy),
-                 assertz(queued_(Id, Queue, Me, Template-Goal)),
+               ( mailbox(Receiver, Job, Queue, Thread),
+                 assertz(queued_(Id, Queue, reply(Me, Local), Job)),
                  thread_send_message(Queue, request(Id)) )),
-    nb_setval('$proloop_pending', [request(Id, Queue, Busy)|Requests]),
-    global('$proloop_templates', Templates),
-    b_setval('$proloop_templates', [Id-Template|Templates]).
+    asserta(request_(Local, Id, Queue, Receiver, Thread)),
+    Next is Local + 1,
+    nb_setval('$proloop_next', Next).
 
-%   A flag/3 key must be an atom to be a flag of its own: each mailbox
-%   gets one, to tell whether its thread is running a list.
-
-mailbox(Receiver, Queue, Busy) :-
-    (   mailbox_(Receiver, Queue0, _, Busy0)
+% A mailbox is opened only for a receiver that exists: one opened after
+% its object was destroyed would never be closed.
+mailbox(Receiver, Template-_, Queue, Thread) :-
+    (   mailbox_(Receiver, Queue0, Thread0)
     ->  Queue = Queue0,
-        Busy = Busy0
-    ;   message_queue_create(Queue),
-        flag(proloop_mailbox, N, N + 1),
-        atom_concat(proloop_mailbox_busy_, N, Busy),
-        flag(Busy, _, 0),
-        thread_create(serve(Queue, Busy), Thread, [detached(true)]),
-        assertz(mailbox_(Receiver, Queue, Thread, Busy))
+        Thread = Thread0
+    ;   name_entry(Receiver, _, _)
+    ->  open_mailbox(Receiver, Queue, Thread)
+    ;   receiver_error(existence_error(object, Receiver), Receiver, Template)
     ).
 
-%   The mailbox thread: the flag Busy tells senders whether it is in the
-%   middle of a list, in which case they run their own queued lists
-%   themselves rather than wait behind it.  The flag is 1 only inside the
-%   catch/3 that runs the list, so that cancellation
-%   (cancel_all_mailboxes/1) can never hit the loop itself.
+open_mailbox(Receiver, Queue, Thread) :-
+    message_queue_create(Queue),
+    catch(thread_create(serve(Queue), Thread, [detached(true)]),
+          Error,
+          ( message_queue_destroy(Queue),
+            throw(Error) )),
+    assertz(mailbox_(Receiver, Queue, Thread)).
 
-serve(Queue, Busy) :-
+%   The mailbox thread.  running_/2 is asserted before the list is taken
+%   and retracted before it is answered.  A cancellation
+%   (cancel_all_mailboxes/1) raises only inside run_list/2, never in the
+%   loop itself.
+
+serve(Queue) :-
     thread_get_message(Queue, Message),
     (   Message = request(Id)
-    ->  (   retract(queued_(Id, Queue, Sender, Job))
-        ->  run_request(Busy, Job, Result),
-            answer(Sender, Id, Result)
-        ;   true                        % taken back by its sender
-        ),
-        serve(Queue, Busy)
+    ->  serve_request(Queue, Id),
+        serve(Queue)
     ;   Message == close
     ->  message_queue_destroy(Queue)
-    ;   serve(Queue, Busy)
+    ;   serve(Queue)
     ).
 
-run_request(Busy, Template-Goal, Result) :-
-    catch(( flag(Busy, _, 1),
-            goal_result(Goal, Template, Result),
-            flag(Busy, _, 0)
-          ),
+serve_request(Queue, Id) :-
+    assertz(running_(Queue, Id)),
+    (   retract(queued_(Id, Queue, ReplyTo, Job))
+    ->  run_list(Job, Result),
+        retract(running_(Queue, Id)),
+        answer(ReplyTo, Id, Result)
+    ;   retract(running_(Queue, Id))    % taken back by its sender
+    ).
+
+run_list(Template-Goal, Result) :-
+    catch(( nb_setval('$proloop_in_list', true),
+            activation_result(Goal, Template, Result0),
+            nb_setval('$proloop_in_list', false) ),
           Error,
-          ( flag(Busy, _, 0),
-            Result = exception(Error) )).
-
-goal_result(Goal, Template, Result) :-
-    (   sync_activation(Goal)
-    ->  Result = true(Template)
-    ;   Result = failed
-    ).
-
-run_job(Template-Goal, Result) :-
-    catch(goal_result(Goal, Template, Result), Error, Result = exception(Error)).
+          ( nb_setval('$proloop_in_list', false),
+            Result0 = exception(Error) )),
+    Result = Result0.
 
 %   A sender that has gone cannot be answered; a problem it would have
 %   been told about is printed instead, never dropped.
 
-answer(Sender, Id, Result) :-
-    (   catch(thread_send_message(Sender, '$proloop_reply'(Id, Result)), _, fail)
+answer(reply(Sender, Local), Id, Result) :-
+    (   catch(thread_send_message(Sender, '$proloop_reply'(Local, Id, Result)), _, fail)
     ->  true
     ;   Result = true(_)
     ->  true
     ;   print_message(error, proloop_mailbox(unanswered(Sender, Result)))
+    ).
+
+%!  activation_result(:Goal, ?Template, -Result) is det.
+%
+%   Runs Goal once as an activation of its own (sync_activation/1), as a
+%   job of a mailbox or of the worker pool: Result is true(Template),
+%   `failed` or exception(E).  Lists Goal posted and did not sync because
+%   it failed or raised have nobody else to sync them: they are synced
+%   here, and their problems printed, so that no list outlives its job.
+
+activation_result(Goal, Template, Result) :-
+    counter('$proloop_next', Start),
+    catch(( sync_activation(Goal)
+          ->  Result0 = true(Template)
+          ;   Result0 = failed
+          ),
+          Error,
+          Result0 = exception(Error)),
+    settle_abandoned(Start),
+    Result = Result0.
+
+settle_abandoned(Start) :-
+    counter('$proloop_next', Next),
+    (   Next =:= Start
+    ->  true
+    ;   counter('$proloop_start', Outer),
+        templates(Templates),
+        fresh_templates,
+        setup_call_cleanup(
+            nb_setval('$proloop_start', Start),
+            catch(( sync(infinite)
+                  ->  true
+                  ;   print_message(warning, proloop_mailbox(abandoned(failed)))
+                  ),
+                  Error,
+                  print_message(warning, proloop_mailbox(abandoned(exception(Error))))),
+            nb_setval('$proloop_start', Outer)),
+        b_setval('$proloop_templates', Templates)
     ).
 
 %!  sync is semidet.
@@ -167,6 +259,8 @@ answer(Sender, Id, Result) :-
 %   given by the flag `proloop_timeout`.
 %
 %   @error time_limit_exceeded if the flag's timeout runs out
+%   @error proloop_deadlock(Cycle) if a list waited for waits, through
+%   critical sections or other waits, for this sender
 
 sync :-
     default_timeout(Timeout),
@@ -175,163 +269,287 @@ sync :-
 %!  sync(+Timeout) is semidet.
 %
 %   As sync/0, waiting at most Timeout seconds (or `infinite`).  When the
-%   time runs out, the lists not yet answered stay outstanding and
-%   `time_limit_exceeded` is raised.
+%   time runs out, or the sync is interrupted, the lists not yet settled
+%   stay outstanding, with the answers received so far, and the exception
+%   is raised.
 
 sync(Timeout) :-
     deadline(Timeout, Deadline),
-    pending(Newest),
-    global('$proloop_enclosing', Enclosing),
-    append([Newest|Enclosing], Known),
-    setup_call_catcher_cleanup(
-        take_queued(Newest, Known, Claimed),
-        await_taken(Newest, Known, Claimed, Deadline, TheirResults),
-        Catcher,
-        return_claimed(Catcher, Claimed)),
-    nb_setval('$proloop_pending', []),
-    run_claimed(Newest, Claimed, MyResults),
-    append(TheirResults, MyResults, Results),
-    reverse(Newest, Requests),
-    settle(Requests, Results).
+    counter('$proloop_start', Start),
+    counter('$proloop_next', End),
+    (   Start =:= End
+    ->  fresh_templates
+    ;   Count is End - Start,
+        functor(Slots, results, Count),
+        setup_call_catcher_cleanup(
+            take_back(Start, End, Slots, Plan),
+            ( await_answers(Plan, Start, End, Slots, Deadline),
+              run_claimed(Plan, Start, Slots) ),
+            Catcher,
+            keep_unsettled(Catcher, Plan, Start, Slots)),
+        settle(Start, End, Slots)
+    ).
 
-%   take_queued(+Newest, +Known, -Claimed): for each receiver of the
-%   current lists whose thread is busy, take this thread's lists still
-%   queued there (its own and those of enclosing activations).  They are
-%   taken newest first and, per receiver, only as long as taking succeeds:
-%   the receiver takes from the oldest end, so what remains with it is a
-%   prefix of this thread's lists, what is taken a suffix, and the order
-%   is kept.  Runs as a setup: no signal comes between taking a list and
-%   recording it.
+%   take_back(+Start, +End, +Slots, -Plan) runs as the setup, where no
+%   signal can interrupt: it puts the answers parked for the range into
+%   Slots (one slot per list, Id-Result, filled with nb_setarg/3 so that
+%   an interrupted sync can park them again) and takes back this
+%   thread's lists still queued at every receiver that is busy.  They
+%   are taken newest first, and per receiver only as long as taking
+%   succeeds: the receiver takes from the oldest end, so what remains
+%   with it is a prefix of this thread's lists (those of enclosing
+%   activations too), what is taken a suffix, and the order is kept.
+%
+%   Plan is plan(Missing, Before, Waits, Claims): the number of slots the
+%   receivers will fill, the local numbers of older lists of enclosing
+%   activations that must end before a taken list may run, the waits to
+%   record in the wait-for graph, and the lists taken, oldest first per
+%   receiver.
 
-take_queued(Newest, Known, Claimed) :-
-    findall(Q, member(request(_, Q, _), Newest), Queues0),
+take_back(Start, End, Slots, plan(Missing, Before, Waits, Claims)) :-
+    fill_parked(Start, End, Start, Slots, none, [], Queues0, 0, Parked),
     sort(Queues0, Queues),
-    foldl(take_from_queue(Known), Queues, [], Claimed).
+    foldl(plan_queue(Start, Slots), Queues, plan([], [], []), plan(Before, Waits, Claims)),
+    include(in_range(Start), Claims, Own),
+    length(Own, Taken),
+    Missing is End - Start - Parked - Taken.
 
-take_from_queue(Known, Queue, Claimed0, Claimed) :-
-    findall(Id-Busy, member(request(Id, Queue, Busy), Known), Chain0),
-    sort(0, @>=, Chain0, Chain),
-    take_chain(Chain, Queue, Claimed0, Claimed).
-
-take_chain([], _, Claimed, Claimed).
-take_chain([Id-Busy|Chain], Queue, Claimed0, Claimed) :-
-    (   flag(Busy, Running, Running),
-        Running == 1,
-        retract(queued_(Id, Queue, _, Job))
-    ->  take_chain(Chain, Queue, [claimed(Id, Queue, Job)|Claimed0], Claimed)
-    ;   Claimed = Claimed0
+fill_parked(L, End, Start, Slots, Last, Qs0, Qs, P0, P) :-
+    (   L =:= End
+    ->  Qs = Qs0,
+        P = P0
+    ;   request_(L, Id, Queue, Receiver, Thread),
+        !,
+        (   parked_answer(L, Id, Result)
+        ->  I is L - Start + 1,
+            nb_setarg(I, Slots, Id-Result),
+            P1 is P0 + 1
+        ;   P1 = P0
+        ),
+        (   Queue == Last
+        ->  Qs1 = Qs0
+        ;   Qs1 = [q(Queue, Receiver, Thread)|Qs0]
+        ),
+        L1 is L + 1,
+        fill_parked(L1, End, Start, Slots, Queue, Qs1, Qs, P1, P)
     ).
 
-%   Lists taken back and never run go back to their receivers if the sync
-%   does not go on to run them.
+plan_queue(Start, Slots, q(Queue, Receiver, Thread), plan(B0, W0, C0), plan(B, W, C)) :-
+    (   busy(Queue)
+    ->  findall(Take, take_one(Queue, Take), Taken),
+        partition(is_claim, Taken, Newest, Stops),
+        reverse(Newest, Oldest)
+    ;   once(request_(L, Id, Queue, _, _)),
+        Oldest = [],
+        Stops = [stop(L, Id)]
+    ),
+    append(Oldest, C0, C),
+    (   Stops = [stop(L0, Id0)],
+        \+ answered(L0, Start, Slots)
+    ->  W = [awaited(Id0, Receiver, Thread)|W0],
+        (   L0 < Start,
+            Oldest \== []
+        ->  B = [L0|B0]
+        ;   B = B0
+        )
+    ;   W = W0,
+        B = B0
+    ).
 
-return_claimed(exit, _) :- !.
-return_claimed(_, Claimed) :-
-    thread_self(Me),
-    sort(Claimed, Oldest),
-    forall(member(claimed(Id, Queue, Job), Oldest),
-           ( assertz(queued_(Id, Queue, Me, Job)),
-             catch(thread_send_message(Queue, request(Id)), _, true) )).
+is_claim(claim(_, _, _)).
 
-%   Waits for the answers of the current lists the receivers took, and of
-%   the older lists of enclosing activations that must end before a
-%   claimed list may run.  Answers for enclosing activations are kept for
-%   their own sync.
+% A mailbox thread that is about to take a list is not busy yet: that
+% list may be the sender's own, which the thread is about to run.
+busy(Queue) :-
+    running_(Queue, Id),
+    \+ queued_(Id, _, _, _).
 
-await_taken(Newest, Known, Claimed, Deadline, Results) :-
-    exclude(claimed_request(Claimed), Newest, Theirs),
-    older_enclosing(Newest, Known, Claimed, Before),
-    thread_self(Me),
-    deadline_wait_options(Deadline, Options),
-    forall(member(request(Id, _, _), Before),
-           (   received(Me, Options, Id, _)
-           ->  true
-           ;   throw(time_limit_exceeded)
-           )),
-    reverse(Theirs, InOrder),
-    (   foldl(await_reply(Me, Options), InOrder, Results, [])
+take_one(Queue, Take) :-
+    request_(L, Id, Queue, _, _),
+    (   retract(queued_(Id, Queue, _, Job))
+    ->  Take = claim(L, Id, Job)
+    ;   !,
+        Take = stop(L, Id)
+    ).
+
+in_range(Start, claim(L, _, _)) :-
+    L >= Start.
+
+answered(L, Start, Slots) :-
+    (   L >= Start
+    ->  I is L - Start + 1,
+        arg(I, Slots, Slot),
+        nonvar(Slot)
+    ;   parked_(L, _)
+    ).
+
+%   Waits for the answers the receivers owe: every list of the range not
+%   taken back and not answered yet, and the older lists of enclosing
+%   activations that must end first.  Answers to other lists of enclosing
+%   activations are parked for their own sync.  A sender that has waited
+%   a first 10 ms in vain enters its waits in the wait-for graph, checking
+%   that they close no cycle: most syncs end sooner and never pay for it.
+
+await_answers(plan(Missing, Before, Waits, _), Start, End, Slots, Deadline) :-
+    (   Missing =:= 0,
+        Before == []
     ->  true
-    ;   throw(time_limit_exceeded)
+    ;   thread_self(Me),
+        get_time(Now),
+        Soon is Now + 0.01,
+        (   Deadline == infinite
+        ->  Patience = Soon
+        ;   Patience is min(Soon, Deadline)
+        ),
+        receive_answers(Missing, Before, Me, [deadline(Patience)], Start, End, Slots,
+                        Missing1, Before1),
+        (   Missing1 =:= 0,
+            Before1 == []
+        ->  true
+        ;   deadline_wait_options(Deadline, Options),
+            setup_call_cleanup(
+                true,
+                ( begin_wait(forall(member(awaited(Id, Receiver, Thread), Waits),
+                                    assertz(awaiting_(Me, Id, Receiver, Thread)))),
+                  receive_answers(Missing1, Before1, Me, Options, Start, End, Slots,
+                                  Missing2, Before2),
+                  (   Missing2 =:= 0,
+                      Before2 == []
+                  ->  true
+                  ;   throw(time_limit_exceeded)
+                  ) ),
+                forall(member(awaited(Id, Receiver, Thread), Waits),
+                       retractall(awaiting_(Me, Id, Receiver, Thread))))
+        )
     ).
 
-claimed_request(Claimed, request(Id, _, _)) :-
-    memberchk(claimed(Id, _, _), Claimed).
+%   receive_answers(+Missing, +Before, +Me, +Options, +Start, +End, +Slots,
+%   -MissingLeft, -BeforeLeft) receives answers until none is owed or the
+%   wait of Options runs out.
 
-older_enclosing(Newest, Known, Claimed, Before) :-
-    include(must_end_before_claimed(Newest, Claimed), Known, Before).
+receive_answers(Missing, Before, Me, Options, Start, End, Slots, MissingLeft, BeforeLeft) :-
+    (   Missing =:= 0,
+        Before == []
+    ->  MissingLeft = 0,
+        BeforeLeft = []
+    ;   thread_get_message(Me, '$proloop_reply'(L, Id, Result), Options)
+    ->  (   L >= Start,
+            L < End
+        ->  I is L - Start + 1,
+            nb_setarg(I, Slots, Id-Result),
+            Missing1 is Missing - 1,
+            Before1 = Before
+        ;   park(L, Id, Result),
+            Missing1 = Missing,
+            (   selectchk(L, Before, Before1)
+            ->  true
+            ;   Before1 = Before
+            )
+        ),
+        receive_answers(Missing1, Before1, Me, Options, Start, End, Slots,
+                        MissingLeft, BeforeLeft)
+    ;   MissingLeft = Missing,
+        BeforeLeft = Before
+    ).
 
-must_end_before_claimed(Newest, Claimed, request(Id, Queue, _)) :-
-    \+ memberchk(request(Id, _, _), Newest),
-    \+ memberchk(claimed(Id, _, _), Claimed),
-    member(claimed(Later, Queue, _), Claimed),
-    Later > Id,
+%   Runs the lists taken back.  Answers of lists of enclosing activations
+%   are parked for their sync.
+
+run_claimed(plan(_, _, _, Claims), Start, Slots) :-
+    forall(member(claim(L, Id, Template-Goal), Claims),
+           ( activation_result(Goal, Template, Result),
+             (   L >= Start
+             ->  I is L - Start + 1,
+                 nb_setarg(I, Slots, Id-Result)
+             ;   park(L, Id, Result)
+             ) )).
+
+%   A sync that does not go to its end keeps what it got: lists taken
+%   back and not run go back to their receivers, answers are parked.
+
+keep_unsettled(exit, _, _, _) :-
     !.
+keep_unsettled(_, plan(_, _, _, Claims), Start, Slots) :-
+    thread_self(Me),
+    forall(( member(claim(L, Id, Job), Claims),
+             \+ answered(L, Start, Slots) ),
+           give_back(Me, L, Id, Job)),
+    functor(Slots, _, Count),
+    forall(( between(1, Count, I),
+             arg(I, Slots, Slot),
+             nonvar(Slot) ),
+           ( L is Start + I - 1,
+             Slot = Id-Result,
+             park(L, Id, Result) )).
 
-await_reply(Me, Options, request(Id, _, _), [Id-Result|Results], Results) :-
-    received(Me, Options, Id, Result).
+give_back(Me, L, Id, Job) :-
+    request_(L, Id, Queue, Receiver, _),
+    !,
+    with_mutex(proloop_mailbox,
+               (   mailbox_(Receiver, Queue, _)
+               ->  assertz(queued_(Id, Queue, reply(Me, L), Job)),
+                   thread_send_message(Queue, request(Id))
+               ;   Job = Template-_,
+                   park(L, Id, exception(error(existence_error(object, Receiver),
+                                               object(Receiver, unknown, Template))))
+               )).
 
-%   Each answer is received by its own id: answers to requests of an
-%   enclosing activation, in the same thread, stay in the queue for it.
-%   An answer, once received, is remembered until its sync settles it.
+%   Answers received before their sync are kept until it comes.  A
+%   thread that ends with answers parked drops them as it ends.
 
-received(Me, Options, Id, Result) :-
-    global('$proloop_answered', Answered),
-    (   memberchk(Id-Result0, Answered)
-    ->  Result = Result0
-    ;   thread_get_message(Me, '$proloop_reply'(Id, Result), Options),
-        remember_answer(Id, Result)
-    ).
+park(L, Id, Result) :-
+    (   nb_current('$proloop_parking', true)
+    ->  true
+    ;   thread_at_exit(proloop_mailbox:drop_parked),
+        nb_setval('$proloop_parking', true)
+    ),
+    recordz('$proloop_parked', Id-Result, Record),
+    assertz(parked_(L, Record)).
 
-remember_answer(Id, Result) :-
-    global('$proloop_answered', Answered),
-    nb_setval('$proloop_answered', [Id-Result|Answered]).
+parked_answer(L, Id, Result) :-
+    retract(parked_(L, Record)),
+    !,
+    instance(Record, Id0-Result0),
+    erase(Record),
+    Id0 == Id,
+    Result = Result0.
 
-%   Runs the claimed lists, oldest first.  Results of lists of enclosing
-%   activations are remembered for their sync.
+drop_parked :-
+    forall(retract(parked_(_, Record)), erase(Record)).
 
-run_claimed(Newest, Claimed, Results) :-
-    sort(Claimed, Oldest),
-    foldl(run_one_claimed(Newest), Oldest, Results, []).
+%   The range is forgotten in one step that no signal interrupts, before
+%   its results are unified in the order posted: the first exception, or
+%   else the first failure, decides the outcome.
 
-run_one_claimed(Newest, claimed(Id, _, Job), Results0, Results) :-
-    run_job(Job, Result),
-    (   memberchk(request(Id, _, _), Newest)
-    ->  Results0 = [Id-Result|Results]
-    ;   remember_answer(Id, Result),
-        Results0 = Results
-    ).
-
-%   The results are unified in the order posted; the first exception, or
-%   else the first failure, decides the outcome.  Settled requests are
-%   forgotten.
-
-settle(Requests, Results) :-
-    forget_settled(Requests, Templates),
-    (   member(request(Id, _, _), Requests),
-        memberchk(Id-exception(Error), Results)
+settle(Start, End, Slots) :-
+    sig_atomic(forget_range(Start, End)),
+    templates(q(Front, _)),
+    fresh_templates,
+    (   arg(_, Slots, _-exception(Error))
     ->  throw(Error)
-    ;   member(request(Id, _, _), Requests),
-        memberchk(Id-failed, Results)
+    ;   arg(_, Slots, _-failed)
     ->  fail
-    ;   maplist(unify_template(Results, Templates), Requests)
+    ;   unify_templates(Front, Start, Slots)
     ).
 
-forget_settled(Requests, Templates) :-
-    global('$proloop_answered', Answered),
-    exclude(keyed_by_request(Requests), Answered, Unsettled),
-    nb_setval('$proloop_answered', Unsettled),
-    global('$proloop_templates', Templates),
-    exclude(keyed_by_request(Requests), Templates, Kept),
-    b_setval('$proloop_templates', Kept).
+forget_range(Start, End) :-
+    Last is End - 1,
+    forall(between(Start, Last, L), retract(request_(L, _, _, _, _))),
+    nb_setval('$proloop_next', Start).
 
-keyed_by_request(Requests, Id-_) :-
-    memberchk(request(Id, _, _), Requests).
-
-unify_template(Results, Templates, request(Id, _, _)) :-
-    memberchk(Id-true(Copy), Results),
-    (   memberchk(Id-Template, Templates)
-    ->  Template = Copy
-    ;   true
+unify_templates(Templates, Start, Slots) :-
+    (   var(Templates)
+    ->  true
+    ;   Templates = [t(L, Id, Template)|Rest],
+        I is L - Start + 1,
+        (   I >= 1,
+            functor(Slots, _, Count),
+            I =< Count,
+            arg(I, Slots, Id-true(Copy))
+        ->  Template = Copy
+        ;   true
+        ),
+        unify_templates(Rest, Start, Slots)
     ).
 
 %!  sync_activation(:Goal) is semidet.
@@ -344,25 +562,17 @@ unify_template(Results, Templates, request(Id, _, _)) :-
 %   that posts lists is therefore deterministic.
 
 sync_activation(Goal) :-
-    pending(Outer),
-    global('$proloop_enclosing', Enclosing),
-    setup_call_catcher_cleanup(
-        ( nb_setval('$proloop_enclosing', [Outer|Enclosing]),
-          nb_setval('$proloop_pending', []) ),
+    counter('$proloop_start', Outer),
+    counter('$proloop_next', Start),
+    templates(Templates),
+    fresh_templates,
+    setup_call_cleanup(
+        nb_setval('$proloop_start', Start),
         ( once(Goal),
           sync
         ),
-        Catcher,
-        end_activation(Catcher, Outer, Enclosing)).
-
-end_activation(Catcher, Outer, Enclosing) :-
-    (   Catcher == exit
-    ->  Pending = Outer
-    ;   pending(Mine),
-        append(Mine, Outer, Pending)
-    ),
-    nb_setval('$proloop_pending', Pending),
-    nb_setval('$proloop_enclosing', Enclosing).
+        nb_setval('$proloop_start', Outer)),
+    b_setval('$proloop_templates', Templates).
 
 %!  close_mailbox(+Receiver) is det.
 %
@@ -372,7 +582,7 @@ end_activation(Catcher, Outer, Enclosing) :-
 
 close_mailbox(Receiver) :-
     with_mutex(proloop_mailbox,
-               (   retract(mailbox_(Receiver, Queue, _, _))
+               (   retract(mailbox_(Receiver, Queue, _))
                ->  thread_send_message(Queue, close)
                ;   true
                )).
@@ -384,19 +594,32 @@ close_mailbox(Receiver) :-
 %   is running a list, whose sender is answered the same way.
 
 cancel_all_mailboxes(Reason) :-
-    forall(mailbox_(_, Queue, Thread, Busy),
+    forall(mailbox_(_, Queue, Thread),
            ( withdraw_requests(Queue, Reason),
-             catch(thread_signal(Thread, cancel_if_busy(Busy, Reason)), _, true) )).
+             catch(thread_signal(Thread, cancel_running(Reason)), _, true) )).
 
 withdraw_requests(Queue, Reason) :-
-    forall(retract(queued_(Id, Queue, Sender, _)),
-           answer(Sender, Id, exception(Reason))).
+    forall(retract(queued_(Id, Queue, ReplyTo, _)),
+           answer(ReplyTo, Id, exception(Reason))).
 
-cancel_if_busy(Busy, Reason) :-
-    (   flag(Busy, Running, Running),
-        Running == 1
+cancel_running(Reason) :-
+    (   nb_current('$proloop_in_list', true)
     ->  throw(Reason)
     ;   true
+    ).
+
+%   A sender in sync waits for the thread of a receiver as long as the
+%   newest list it waits for there is queued or running.
+
+:- multifile proloop_critical:thread_wait/3.
+
+proloop_critical:thread_wait(Sender, sync(Receiver), Thread) :-
+    awaiting_(Sender, Id, Receiver, Thread),
+    Thread \== Sender,
+    (   queued_(Id, _, _, _)
+    ->  true
+    ;   running_(_, Id)
+    ->  true
     ).
 
 :- multifile prolog:message//1.
@@ -405,4 +628,9 @@ prolog:message(proloop_mailbox(unanswered(Sender, failed))) -->
     [ 'A list of messages posted by ~p failed after its sender ended'-[Sender] ].
 prolog:message(proloop_mailbox(unanswered(Sender, exception(E)))) -->
     [ 'A list of messages posted by ~p raised after its sender ended: '-[Sender] ],
+    '$messages':translate_message(E).
+prolog:message(proloop_mailbox(abandoned(failed))) -->
+    [ 'A list of messages posted by a job that did not succeed failed' ].
+prolog:message(proloop_mailbox(abandoned(exception(E)))) -->
+    [ 'A list of messages posted by a job that did not succeed raised: ' ],
     '$messages':translate_message(E).

@@ -170,13 +170,16 @@ deliver_all([Message|Messages], Receiver) :-
 %   PAR_III: starts every message of Messages at the same time on the
 %   worker pool and goes on; no bindings come back.  A message that
 %   fails or raises is reported with print_message/2 and kept for
-%   async_errors/1.
+%   async_errors/1.  Either every message starts or, if one cannot be
+%   copied (a cyclic term), none does.
 
 Receiver << Messages :-
     checked_send(Receiver, Messages, List),
-    forall(member(Message, List),
-           run_detached(async(Receiver, Message),
-                        proloop_dispatch:deliver(Receiver, Message))).
+    maplist(detached_delivery(Receiver), List, Jobs),
+    run_detached(Jobs).
+
+detached_delivery(Receiver, Message,
+                  async(Receiver, Message)-(proloop_dispatch:deliver(Receiver, Message))).
 
 :- dynamic async_error_/3.              % Receiver, Message, Problem
 

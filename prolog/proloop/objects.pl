@@ -52,10 +52,12 @@ The root class `object` gives every instance get_val/2, set_val/2,
 class/1 and destroy/0; every class understands create(Name, Port).
 
 Instance variables are dynamic facts indexed on instance and variable.
-Writes are serialised by a mutex; reads take it only when they find no
-value, which happens when they meet a write halfway, so a reader always
-sees the old or the new value.  Creating and destroying an instance is
-atomic with respect to the name server.
+Writes are serialised by a mutex and add the new value before they
+remove the old one, so a write that fails changes nothing.  Reads take
+the mutex only when they find no value, which can happen when they meet
+a write halfway, so a reader always sees the old or the new value.
+Creating and destroying an instance is atomic with respect to the name
+server.
 */
 
 :- dynamic
@@ -130,8 +132,9 @@ get_val(Self, Var, Value) :-
     ;   with_mutex(proloop_ivars, locked_get_val(Self, Var, Value))
     ).
 
-% A reader that finds no value may have come while a writer replaced it:
-% under the writers' lock the variable is either there or unknown.
+% A read without the lock can miss the clause a concurrent write puts in
+% place of the old one (the clause indexes of SWI-Prolog 9.0.4 can), so a
+% reader that finds no value looks again under the writers' lock.
 locked_get_val(Self, Var, Value) :-
     (   atom(Var),
         ivar(Self, Var, Value0)
@@ -139,11 +142,15 @@ locked_get_val(Self, Var, Value) :-
     ;   no_instance_variable(Self, Var, get_val(Var, Value))
     ).
 
+% The new value is stored before the old one goes, so a value that
+% cannot be stored (a cyclic term) leaves the variable as it was.  A
+% reader takes the first clause: the old value or the new one.
 set_val(Self, Var, Value) :-
     with_mutex(proloop_ivars,
                (   atom(Var),
-                   retract(ivar(Self, Var, _))
-               ->  asserta(ivar(Self, Var, Value))
+                   clause(ivar(Self, Var, _), true, Old)
+               ->  asserta(ivar(Self, Var, Value)),
+                   erase(Old)
                ;   no_instance_variable(Self, Var, set_val(Var, Value))
                )).
 
@@ -178,7 +185,7 @@ valid_port(Port) :-
     ->  true
     ;   integer(Port), between(1, 4, Port)
     ->  true
-    ;   domain_error(port, Port)
+    ;   throw(error(domain_error(port, Port), port(Port)))
     ).
 
 set_up_instance(Name, Class, Vars, Port) :-
@@ -196,11 +203,16 @@ destroy_instance(Name) :-
                unregister_name(Name, tear_down_instance(Name))).
 
 tear_down_instance(Name) :-
-    close_mailbox(Name),
-    destroy_object_lock(Name),
-    unbind_receiver(Name),
+    release_receiver(Name),
     retractall(ivar(Name, _, _)),
     retractall(port(Name, _)).
+
+% What every receiver, class or instance, may have acquired: nothing of
+% it outlives the object.
+release_receiver(Name) :-
+    close_mailbox(Name),
+    destroy_object_lock(Name),
+    unbind_receiver(Name).
 
 
                  /*******************************
@@ -386,7 +398,7 @@ withdraw_class(Class) :-
     retractall(class_vars(Class, _)),
     retractall(method_def(Class, _, _, _)),
     retractall(class_method(Class, _, _, _)),
-    unregister_name(Class, unbind_receiver(Class)),
+    unregister_name(Class, release_receiver(Class)),
     forall(a_kind_of(Instance, Class), destroy_instance(Instance)).
 
 declare_class(Class, Father, Vars, Module, File, Line) :-
@@ -577,10 +589,12 @@ meta_argument(_, _, _, _, Argument, Argument).
 
 :- multifile prolog:message//1.
 
-% Each clause first checks the context it is for: an error whose context
-% is unbound must not be taken for a declaration error.
+% Only errors raised with a declaration context are PROLoop's: the head
+% must not bind an unbound context or formal of somebody else's.
 prolog:message(error(Formal, Context)) -->
-    { nonvar(Context) },
+    { nonvar(Formal),
+      nonvar(Context)
+    },
     declaration_message(Formal, Context).
 
 declaration_message(Formal, class_declaration(Class)) -->

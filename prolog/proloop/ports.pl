@@ -74,7 +74,7 @@ Replies of the cell devices are kept per port, oldest first, until read.
 
 connect_port(Port, Device) :-
     must_be_port(Port),
-    must_be_device(Device),
+    must_be_device(Port, Device),
     with_mutex(proloop_ports,
                (   connection(Port, Connected)
                ->  (   Connected == Device
@@ -163,10 +163,10 @@ must_be_port(Port) :-
     must_be(integer, Port),
     (   between(1, 4, Port)
     ->  true
-    ;   domain_error(port, Port)
+    ;   throw(error(domain_error(port, Port), port(Port)))
     ).
 
-must_be_device(Device) :-
+must_be_device(Port, Device) :-
     (   var(Device)
     ->  instantiation_error(Device)
     ;   Device = arm(Cell, Arm)
@@ -186,7 +186,7 @@ must_be_device(Device) :-
     ;   Device = stream(In, Out)
     ->  must_be(stream, In),
         must_be(stream, Out)
-    ;   domain_error(port_device, Device)
+    ;   throw(error(domain_error(port_device, Device), port(Port)))
     ).
 
 
@@ -213,10 +213,10 @@ port_message(Self, Message) :-
     ->  throw(error(instantiation_error, port(Self, Message)))
     ;   Message = write_robot(Command)
     ->  instance_connection(Self, Port, Device),
-        write_robot(Device, Port, Command)
+        write_robot(Device, Self, Port, Command)
     ;   Message = read_robot(Reply)
     ->  instance_connection(Self, Port, Device),
-        read_robot(Device, Port, Reply0),
+        read_robot(Device, Self, Port, Reply0),
         Reply = Reply0
     ;   callable(Message)
     ->  functor(Message, Name, Arity),
@@ -224,36 +224,36 @@ port_message(Self, Message) :-
     ;   throw(error(type_error(callable, Message), port(Self, Message)))
     ).
 
-write_robot(arm(Cell, Arm), Port, Command) :-
+write_robot(arm(Cell, Arm), _Self, Port, Command) :-
     must_be(text, Command),
     cell_command(Cell, Arm, Command, Reply),
     (   Reply == ""
     ->  true
     ;   assertz(pending_reply(Port, Reply))
     ).
-write_robot(reader(Cell, Reader), Port, Command) :-
+write_robot(reader(Cell, Reader), Self, Port, Command) :-
     must_be(text, Command),
     (   atom_string(Command, "RD")
     ->  cell_read_barcode(Cell, Reader, Result),
         assertz(pending_reply(Port, Result))
-    ;   domain_error(reader_command, Command)
+    ;   throw(error(domain_error(reader_command, Command), port(Self, Port)))
     ).
-write_robot(stream(_In, Out), _Port, Command) :-
+write_robot(stream(_In, Out), _Self, _Port, Command) :-
     must_be(text, Command),
     format(Out, "~w\r\n", [Command]),
     flush_output(Out).
 
-read_robot(stream(In, _Out), _Port, Reply) :-
+read_robot(stream(In, _Out), _Self, _Port, Reply) :-
     !,
     read_line_to_string(In, Line),
     (   Line == end_of_file
     ->  Reply = Line
     ;   split_string(Line, "", "\r", [Reply])
     ).
-read_robot(_CellDevice, Port, Reply) :-
+read_robot(_CellDevice, Self, Port, Reply) :-
     (   retract(pending_reply(Port, Reply0))
     ->  Reply = Reply0
-    ;   existence_error(robot_reply, Port)
+    ;   throw(error(existence_error(robot_reply, Port), port(Self, Port)))
     ).
 
 
@@ -263,20 +263,18 @@ read_robot(_CellDevice, Port, Reply) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(domain_error(port, Port), _)) -->
-    [ '~q is not a port: the ports of a node are 1..4'-[Port] ].
-prolog:message(error(domain_error(port_device, Device), _)) -->
-    [ '~q is not a device: a port connects to arm(Cell, Arm), reader(Cell, Reader) or stream(In, Out)'-[Device] ].
-% The contexts are checked first: an error whose context is unbound must
-% not be taken for a port error.
+% Only errors raised with a port context are PROLoop's: the head must not
+% bind an unbound context or formal of somebody else's.
 prolog:message(error(Formal, Context)) -->
-    { nonvar(Context) },
+    { nonvar(Formal),
+      nonvar(Context)
+    },
     port_problem(Formal, Context).
-prolog:message(error(existence_error(robot_reply, Port), _)) -->
-    [ 'no reply waiting on port ~w: only commands such as WH and ER answer'-[Port] ].
-prolog:message(error(domain_error(reader_command, Command), _)) -->
-    [ 'a barcode reader understands only "RD", not ~q'-[Command] ].
 
+port_problem(domain_error(port, Port), port(Port)) -->
+    [ '~q is not a port: the ports of a node are 1..4'-[Port] ].
+port_problem(domain_error(port_device, Device), port(_)) -->
+    [ '~q is not a device: a port connects to arm(Cell, Arm), reader(Cell, Reader) or stream(In, Out)'-[Device] ].
 port_problem(permission_error(connect, port, Port), connected_to(Device)) -->
     [ 'port ~w is connected to ~q already (disconnect_port/1 first)'-[Port, Device] ].
 port_problem(existence_error(port, Instance), port(Instance, none)) -->
@@ -285,3 +283,7 @@ port_problem(existence_error(port_connection, Port), port(Instance, Port)) -->
     [ 'port ~w of ~q is not connected to a device (see connect_port/2)'-[Port, Instance] ].
 port_problem(existence_error(method, Name/Arity), port(Instance, _)) -->
     [ 'the port of ~q does not understand ~q; it understands write_robot/1 and read_robot/1'-[Instance, Name/Arity] ].
+port_problem(existence_error(robot_reply, Port), port(Instance, Port)) -->
+    [ 'no reply waiting on port ~w of ~q: only commands such as WH and ER answer'-[Port, Instance] ].
+port_problem(domain_error(reader_command, Command), port(_, _)) -->
+    [ 'a barcode reader understands only "RD", not ~q'-[Command] ].

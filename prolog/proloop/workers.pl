@@ -1,6 +1,6 @@
 :- module(proloop_workers,
           [ run_concurrently/2,         % +Jobs, +Timeout
-            run_detached/2,             % +Description, :Goal
+            run_detached/1,             % +Jobs
             set_worker_pool/1,          % +Options
             worker_pool/1,              % -Options
             cancel_all_jobs/1           % +Reason
@@ -10,7 +10,8 @@
 :- use_module(library(apply)).
 :- use_module(library(option)).
 :- use_module(deadline).
-:- use_module(mailbox, [sync_activation/1]).
+:- use_module(mailbox, [activation_result/3]).
+:- use_module(critical, [begin_wait/1]).
 
 /** <module> The worker pool of PROLoop
 
@@ -27,15 +28,19 @@ A job is a goal with a template: the worker runs the goal once and sends
 back the instantiated template, `failed`, or the exception.  Jobs can be
 cancelled: a queued job is withdrawn, a running one receives an exception
 in its worker, so that its cleanup handlers run.
-*/
 
-:- meta_predicate
-    run_detached(+, 0).
+A client waiting for its jobs waits for the workers that run them: these
+waits are edges of the wait-for graph of library(proloop/critical), so a
+job that needs a critical section its client holds raises
+proloop_deadlock(Cycle) instead of waiting forever.
+*/
 
 :- dynamic
     worker_/1,                          % Thread
     queued_job_/3,                      % JobId, Client, Job
     cancelled_/2,                       % JobId, Reason
+    running_job_/2,                     % JobId, Thread
+    awaited_jobs_/3,                    % FirstJobId, Client, JobId-Template list
     pool_setting_/2.                    % Name, Value
 
 % The flags proloop_workers and proloop_busy count the workers alive and
@@ -175,30 +180,27 @@ retire_or_continue(Queue) :-
     ;   worker_loop(Queue)
     ).
 
-%   The job runs under catch/3 so that nothing it does ends the worker.
-%   The reply goes to the client last, after the worker has cleared its
-%   job: a cancellation that arrives later finds nothing to cancel.
+%   The job runs as an activation of its own (activation_result/3), so
+%   that nothing it does ends the worker and no PAR_II list it posts is
+%   left behind for the next job.  The reply goes to the client last,
+%   after the worker has cleared its job: a cancellation that arrives
+%   later finds nothing to cancel, and the wait-for graph no edge to it.
 
 run_job(Id, Client, Template-Goal) :-
+    thread_self(Me),
     setup_call_cleanup(
         ( flag(proloop_busy, B, B + 1),
+          assertz(running_job_(Id, Me)),
           nb_setval('$proloop_job', Id) ),
         (   retract(cancelled_(Id, Reason))
         ->  Result = exception(Reason)
-        ;   job_result(Goal, Template, Result)
+        ;   activation_result(Goal, Template, Result)
         ),
         ( nb_setval('$proloop_job', none),
           retractall(cancelled_(Id, _)),
+          retractall(running_job_(Id, _)),
           flag(proloop_busy, B1, B1 - 1) )),
     reply(Client, Id, Result).
-
-%   Every job is an activation of its own: PAR_II lists it posts are
-%   synced before it ends, so none is left behind for the next job.
-
-job_result(Goal, Template, Result) :-
-    catch(( sync_activation(Goal) -> Result = true(Template) ; Result = failed ),
-          Error,
-          Result = exception(Error)).
 
 reply(none, _, _) :- !.
 reply(Client, Id, Result) :-
@@ -217,40 +219,97 @@ reply(Client, Id, Result) :-
 run_concurrently(Jobs, Timeout) :-
     job_queue(Queue),
     thread_self(Me),
-    maplist(submit(Queue, Me), Jobs, Ids),
     deadline(Timeout, Deadline),
+    queue_jobs(Jobs, Me, Ids),
+    maplist(awaited, Ids, Jobs, Awaited),
+    Wait = wait(Awaited, unrecorded),
     setup_call_catcher_cleanup(
         true,
-        collect(Ids, Queue, Deadline, [], Results),
+        ( maplist(start_job(Queue), Ids),
+          collect(Ids, Queue, Wait, Deadline, [], Results) ),
         Catcher,
-        cancel_unfinished(Catcher, Ids)),
+        end_jobs(Catcher, Wait, Ids)),
+    forget_cancellations(Results),
     outcome(Jobs, Ids, Results).
 
-submit(Queue, Client, Template-Goal, Id) :-
-    flag(proloop_job, Id, Id + 1),
+awaited(Id, Template-_, Id-Template).
+
+%   The jobs of a call are all recorded, or none: a job that cannot be
+%   (a cyclic term) must not leave the others to run for a caller that
+%   raised.  A recorded job runs only once its message is sent.
+
+queue_jobs(Jobs, Client, Ids) :-
+    maplist(new_job_id, Jobs, Ids),
+    catch(maplist(record_job(Client), Ids, Jobs),
+          Error,
+          ( forall(member(Id, Ids), retractall(queued_job_(Id, _, _))),
+            throw(Error) )).
+
+new_job_id(_, Id) :-
+    flag(proloop_job, Id, Id + 1).
+
+record_job(Client, Id, Job) :-
+    assertz(queued_job_(Id, Client, Job)).
+
+start_job(Queue, Id) :-
     ensure_worker(Queue),
-    assertz(queued_job_(Id, Client, Template-Goal)),
     thread_send_message(Queue, job(Id)).
 
-%   collect(+Pending, +Queue, +Deadline, +Results0, -Results): waits for
-%   the replies of Pending; at the first failure or exception the others
-%   are cancelled and their replies awaited for a grace period at most.
+%   A client that has waited a first interval in vain enters its waits in
+%   the wait-for graph, checking that they close no cycle: most calls end
+%   sooner and never pay for that.  Wait is wait(Awaited, State), Awaited
+%   the JobId-Template pairs and State, set with nb_setarg/3, telling
+%   whether they were recorded.
 
-collect([], _, _, Results, Results) :- !.
-collect(Pending, Queue, Deadline, Results0, Results) :-
-    (   receive_done(Pending, Queue, Deadline, Id, Result)
-    ->  selectchk(Id, Pending, Pending1),
+record_wait(Wait) :-
+    (   arg(2, Wait, recorded)
+    ->  true
+    ;   arg(1, Wait, Awaited),
+        Awaited = [Key-_|_],
+        thread_self(Me),
+        nb_setarg(2, Wait, recorded),
+        begin_wait(assertz(awaited_jobs_(Key, Me, Awaited)))
+    ).
+
+end_jobs(Catcher, wait(Awaited, _), Ids) :-
+    (   Awaited = [Key-_|_]
+    ->  retractall(awaited_jobs_(Key, _, _))
+    ;   true
+    ),
+    cancel_unfinished(Catcher, Ids).
+
+%   A cancellation can be recorded for a job that has just ended: once
+%   its reply is in, nothing will read it.
+
+forget_cancellations(Results) :-
+    forall(member(Id-_, Results), retractall(cancelled_(Id, _))).
+
+%   collect(+Pending, +Queue, +Wait, +Deadline, +Results0, -Results):
+%   waits for the replies of Pending; at the first failure or exception
+%   the others are cancelled and their replies awaited for a grace period
+%   at most.
+
+collect([], _, _, _, Results, Results) :- !.
+collect(Pending, Queue, Wait, Deadline, Results0, Results) :-
+    (   receive_done(Pending, Queue, Wait, Deadline, Id, Result)
+    ->  settled(Id, Pending, Pending1),
         Results1 = [Id-Result|Results0],
         (   Result = true(_)
-        ->  collect(Pending1, Queue, Deadline, Results1, Results)
+        ->  collect(Pending1, Queue, Wait, Deadline, Results1, Results)
         ;   cancel_jobs(Pending1, proloop_cancelled),
             grace_deadline(Grace),
-            collect_cancelled(Pending1, Queue, Grace, Results1, Results)
+            collect_cancelled(Pending1, Queue, Wait, Grace, Results1, Results)
         )
     ;   cancel_jobs(Pending, time_limit_exceeded),
         grace_deadline(Grace),
-        collect_cancelled(Pending, Queue, Grace,
+        collect_cancelled(Pending, Queue, Wait, Grace,
                           [timeout-exception(time_limit_exceeded)|Results0], Results)
+    ).
+
+settled(Id, Pending, Pending1) :-
+    (   selectchk(Id, Pending, Pending2)
+    ->  Pending1 = Pending2
+    ;   Pending1 = Pending
     ).
 
 %   Cancelled jobs are given a grace period to run their cleanup; one that
@@ -259,37 +318,45 @@ collect(Pending, Queue, Deadline, Results0, Results) :-
 grace_deadline(Deadline) :-
     deadline(2, Deadline).
 
-collect_cancelled([], _, _, Results, Results) :- !.
-collect_cancelled(Pending, Queue, Grace, Results0, Results) :-
-    (   receive_done(Pending, Queue, Grace, Id, Result)
-    ->  selectchk(Id, Pending, Pending1),
-        collect_cancelled(Pending1, Queue, Grace, [Id-Result|Results0], Results)
+collect_cancelled([], _, _, _, Results, Results) :- !.
+collect_cancelled(Pending, Queue, Wait, Grace, Results0, Results) :-
+    (   receive_done(Pending, Queue, Wait, Grace, Id, Result)
+    ->  settled(Id, Pending, Pending1),
+        collect_cancelled(Pending1, Queue, Wait, Grace, [Id-Result|Results0], Results)
     ;   Results = Results0
     ).
 
-%   receive_done(+Pending, +Queue, +Deadline, -Id, -Result) waits for the
-%   reply of one pending job.  While it waits, the caller runs its own
-%   jobs that no worker has taken yet: a pool whose workers all wait (for
-%   each other, or for a job queued behind them) still makes progress.
-%   A reply for a job not pending is a late answer to a call that was
-%   cancelled and has gone: it is dropped.
+%   receive_done(+Pending, +Queue, +Wait, +Deadline, -Id, -Result) waits
+%   for the reply of one pending job.  While it waits, the caller runs its
+%   own jobs that no worker has taken yet: a pool whose workers all wait
+%   (for each other, or for a job queued behind them) still makes
+%   progress.  A reply for a job not pending is a late answer to a call
+%   that was cancelled and has gone: it is dropped.  A deadlock found when
+%   the caller enters its waits in the graph is its problem as a job's
+%   would be, Id `deadlock`: the jobs are cancelled and their cleanup
+%   runs before the call raises it.
 
-receive_done(Pending, Queue, Deadline, Id, Result) :-
+receive_done(Pending, Queue, Wait, Deadline, Id, Result) :-
     thread_self(Me),
     help_interval(Deadline, Options, Final),
     (   thread_get_message(Me, '$proloop_done'(Id0, Result0), Options)
     ->  (   memberchk(Id0, Pending)
         ->  Id = Id0,
             Result = Result0
-        ;   receive_done(Pending, Queue, Deadline, Id, Result)
+        ;   receive_done(Pending, Queue, Wait, Deadline, Id, Result)
         )
     ;   Final == false,
-        (   member(Own, Pending),
-            retract(queued_job_(Own, Me, Job))
-        ->  run_job(Own, Me, Job)
-        ;   true
-        ),
-        receive_done(Pending, Queue, Deadline, Id, Result)
+        catch(record_wait(Wait), proloop_deadlock(Cycle), true),
+        (   nonvar(Cycle)
+        ->  Id = deadlock,
+            Result = exception(proloop_deadlock(Cycle))
+        ;   (   member(Own, Pending),
+                retract(queued_job_(Own, Me, Job))
+            ->  run_job(Own, Me, Job)
+            ;   true
+            ),
+            receive_done(Pending, Queue, Wait, Deadline, Id, Result)
+        )
     ).
 
 %   The caller looks for work of its own every 20 ms, short of the
@@ -320,8 +387,8 @@ cancel_jobs(Ids, Reason) :-
                signal_workers(cancel_if_running(Id, Reason))
            )).
 
-%   Which worker runs a job is known only to that worker, so all are
-%   asked; cancellation is rare and the pool small.
+%   All workers are asked: the worker of a job that has just started may
+%   not have recorded itself yet; cancellation is rare and the pool small.
 
 signal_workers(Goal) :-
     forall(worker_(Worker),
@@ -342,7 +409,10 @@ cancel_unfinished(_, Ids) :-
     cancel_jobs(Ids, proloop_cancelled),
     thread_self(Me),
     forall(member(Id, Ids),
-           ignore(thread_get_message(Me, '$proloop_done'(Id, _), [timeout(0)]))).
+           (   thread_get_message(Me, '$proloop_done'(Id, _), [timeout(0)])
+           ->  retractall(cancelled_(Id, _))
+           ;   true
+           )).
 
 outcome(Jobs, Ids, Results) :-
     (   first_problem(Ids, Results, Problem)
@@ -367,18 +437,23 @@ unify_result(Results, Template-_, Id) :-
     memberchk(Id-true(Copy), Results),
     Template = Copy.
 
-%!  run_detached(+Description, :Goal) is det.
+%!  run_detached(+Jobs) is det.
 %
-%   Runs Goal once on the pool without waiting for it.  If Goal fails or
-%   raises, the hook proloop_workers:detached_problem(Description, Problem)
-%   is called in the worker, with Problem `failed` or exception(E).
+%   Runs each goal of Jobs, a list of Description-Goal with Goal module
+%   qualified, once on the pool without waiting for it.  Either all of
+%   them start or, if one cannot be recorded (a cyclic term), none does.
+%   If a Goal fails or raises, the hook
+%   proloop_workers:detached_problem(Description, Problem) is called in
+%   the worker, with Problem `failed` or exception(E).
 
-run_detached(Description, Goal) :-
+run_detached(Jobs) :-
+    must_be(list, Jobs),
     job_queue(Queue),
-    flag(proloop_job, Id, Id + 1),
-    ensure_worker(Queue),
-    assertz(queued_job_(Id, none, Description-detached(Description, Goal))),
-    thread_send_message(Queue, job(Id)).
+    maplist(detached_job, Jobs, Detached),
+    queue_jobs(Detached, none, Ids),
+    maplist(start_job(Queue), Ids).
+
+detached_job(Description-Goal, Description-detached(Description, Goal)).
 
 :- multifile detached_problem/2.
 
@@ -412,6 +487,17 @@ cancel_running(Reason) :-
     ->  throw(Reason)
     ;   true
     ).
+
+%   A client waits for the worker of each of its jobs that is running;
+%   a job it runs itself is no wait.
+
+:- multifile proloop_critical:thread_wait/3.
+
+proloop_critical:thread_wait(Client, job(Template), Worker) :-
+    awaited_jobs_(_, Client, Awaited),
+    member(Id-Template, Awaited),
+    running_job_(Id, Worker),
+    Worker \== Client.
 
 :- multifile prolog:message//1.
 

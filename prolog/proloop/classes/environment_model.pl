@@ -313,11 +313,17 @@ method(next(Workpiece)) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(existence_error(model_content, Workpiece), _)) -->
+% The formal terms name what only the environment model has; an unbound
+% formal of somebody else's must not be taken for one of them.
+prolog:message(error(Formal, _)) -->
+    { nonvar(Formal) },
+    model_problem(Formal).
+
+model_problem(existence_error(model_content, Workpiece)) -->
     [ 'the model does not hold ~q'-[Workpiece] ].
-prolog:message(error(resource_error(table_space), _)) -->
+model_problem(resource_error(table_space)) -->
     [ 'the table has no free spot left' ].
-prolog:message(error(resource_error(workpiece_top), _)) -->
+model_problem(resource_error(workpiece_top)) -->
     [ 'a workpiece lies on that workpiece already' ].
-prolog:message(error(existence_error(cell_device, Device), _)) -->
+model_problem(existence_error(cell_device, Device)) -->
     [ 'the cell description has no device ~q'-[Device] ].

@@ -558,13 +558,19 @@ latest_end(slot(_, _, _, E), L0, L) :-
 
 :- multifile prolog:message//1.
 
-prolog:message(error(existence_error(planning_robots, Planner), _)) -->
+% The formal terms name what only the planner has; an unbound formal of
+% somebody else's must not be taken for one of them.
+prolog:message(error(Formal, _)) -->
+    { nonvar(Formal) },
+    planning_problem(Formal).
+
+planning_problem(existence_error(planning_robots, Planner)) -->
     [ 'planner ~q has no robots (set its `robots`)'-[Planner] ].
-prolog:message(error(existence_error(aside_model, W), _)) -->
+planning_problem(existence_error(aside_model, W)) -->
     [ '~q must make way, but the planner has no `aside` model to put it on'-[W] ].
-prolog:message(error(domain_error(acyclic_goal, Cycle), _)) -->
+planning_problem(domain_error(acyclic_goal, Cycle)) -->
     [ 'the goal stacks workpieces in a circle: ~q'-[Cycle] ].
-prolog:message(error(domain_error(consistent_goal, Conflict), _)) -->
+planning_problem(domain_error(consistent_goal, Conflict)) -->
     [ 'the goal wants a workpiece in two places: ~q'-[Conflict] ].
-prolog:message(error(permission_error(perform, task(Name, Action), Robot), _)) -->
+planning_problem(permission_error(perform, task(Name, Action), Robot)) -->
     [ '~q cannot do task ~q (~q): a point is out of its reach'-[Robot, Name, Action] ].
