@@ -395,7 +395,53 @@ test(pick_holds_the_clock_while_it_computes) :-
     pick_duration(tc_pondering_arm, Pondering),
     assertion(abs(Plain - Pondering) < 0.015).
 
+%   Two robots, each in its own thread, computing between their motions:
+%   the cell's timeline is the same whether or not two more threads keep
+%   the processors busy, because a robot that computes holds the clock.
+test(timeline_does_not_depend_on_load) :-
+    two_robot_timeline(Quiet),
+    setup_call_cleanup(start_burners(2, Burners),
+                       two_robot_timeline(Loaded),
+                       stop_burners(Burners)),
+    assertion(Quiet == Loaded).
+
 :- end_tests(rv_m1).
+
+two_robot_timeline(Events) :-
+    with_cell(Cell, [rv_m1-tc_left-1, rv_m1-tc_right-2],
+              ( thread_create(moves(tc_left, [point(200, 200, 200), point(150, 250, 250),
+                                              point(250, 150, 200)]), Left, []),
+                thread_create(moves(tc_right, [point(450, -150, 200), point(430, -100, 220),
+                                               point(480, -200, 200)]), Right, []),
+                thread_join(Left, LeftStatus),
+                thread_join(Right, RightStatus),
+                assertion(LeftStatus-RightStatus == true-true),
+                cell_events(Cell, Events0),
+                msort(Events0, Events) )).
+
+moves(Robot, Points) :-
+    Robot :: speed(9),
+    forall(member(Point, Points),
+           ( compute,
+             Robot :: move(Point) )).
+
+compute :-
+    \+ ( between(1, 200000, _), fail ).
+
+start_burners(N, Burners) :-
+    length(Burners, N),
+    maplist([Id]>>thread_create(burn, Id, []), Burners).
+
+stop_burners(Burners) :-
+    forall(member(Id, Burners), thread_send_message(Id, stop)),
+    maplist(thread_join, Burners).
+
+burn :-
+    thread_peek_message(stop),
+    !.
+burn :-
+    compute,
+    burn.
 
 class(tc_pondering_arm, rv_m1, []).
 

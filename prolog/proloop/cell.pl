@@ -228,13 +228,17 @@ cell_command(Cell, Arm, Command, Reply) :-
 %   attached thread waits in cell_command/4 or cell_wait/2, so a program
 %   with one thread per arm runs the same in simulated time however long
 %   its threads compute between commands and whatever the load of the
-%   machine.  (A thread that is not attached holds time back for 2 ms of
-%   wall time after each of its commands.)  Attach only threads that drive
-%   the cell: an attached thread that waits for something else, such as
-%   thread_join/2 on another driver, stops the clock for everyone.  A
-%   thread that ends detaches itself.  Such a program repeats its events at
-%   the same simulated times; commands that two threads send at the same
-%   instant may be listed in either order.
+%   machine.  A thread that is not attached holds time back after each of
+%   its commands while it computes (is runnable and has used less than
+%   50 ms of processor time since), and lets go once it has been blocked
+%   for 5 ms, waiting for a message, a join or a sleep; so a thread that
+%   computes its next command never loses simulated time, whatever the
+%   load of the machine.  Attach only threads that drive the cell: an
+%   attached thread that waits for something else, such as thread_join/2
+%   on another driver, stops the clock for everyone.  A thread that ends
+%   detaches itself.  Such a program repeats its events at the same
+%   simulated times; commands that two threads send at the same instant
+%   may be listed in either order.
 
 cell_attach(Cell) :-
     cell_id(Cell, Id),

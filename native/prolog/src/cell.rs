@@ -212,7 +212,7 @@ predicates! {
         let cells: Vec<Arc<SharedCell>> = registry().values().cloned().collect();
         let me = driver();
         for cell in cells {
-            cell.detach(me);
+            cell.forget(me);
         }
         Ok(())
     }

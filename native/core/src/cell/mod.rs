@@ -16,6 +16,7 @@ pub mod events;
 pub mod reader;
 pub mod shared;
 pub mod svg;
+pub mod thread_watch;
 pub mod trajectory;
 pub mod world;
 

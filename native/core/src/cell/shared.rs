@@ -10,16 +10,22 @@
 //!
 //! Each thread that sends commands or waits is a *driver*, named by the
 //! caller. In `Fast` mode a step is held back while a driver that is not
-//! waiting finished its last command or wait less than [`DRIVER_GRACE`] ago:
-//! a thread that computes its next command between two of its own would
-//! otherwise find that the others' arms have raced ahead in simulated time,
-//! and its arm would lose that time. Other calls (reading events, the time,
-//! a barcode) do not count, so a thread that only watches never slows the
-//! cell down. A driver that has *attached* holds time back whenever it is
-//! not waiting, however long it computes, until it detaches: with every arm
-//! thread attached, a multi-threaded program is as repeatable as a
-//! single-threaded one, whatever the load of the machine.
+//! waiting is still computing after its last command or wait: a thread that
+//! computes its next command between two of its own would otherwise find
+//! that the others' arms have raced ahead in simulated time, and its arm
+//! would lose that time. A driver computes as long as it is runnable and
+//! has used less than [`DRIVER_CPU_GRACE`] of processor time since; once it
+//! has been blocked for [`DRIVER_BLOCKED_GRACE`] (waiting for a message, a
+//! sleep) it lets go ([`thread_watch`](super::thread_watch)). Processor time stands still
+//! while the machine is busy with other work, so load slows a program down
+//! without changing its simulated timeline. Where the system cannot tell,
+//! a driver holds time back for [`DRIVER_GRACE`] of wall time instead.
+//! Other calls (reading events, the time, a barcode) do not count, so a
+//! thread that only watches never slows the cell down. A driver that has
+//! *attached* holds time back whenever it is not waiting, even while it is
+//! blocked, until it detaches.
 
+use super::thread_watch::{self, ThreadWatch};
 use super::{Cell, CellError, Submission, STEP};
 use std::collections::HashMap;
 use std::sync::{Mutex, MutexGuard};
@@ -82,7 +88,16 @@ struct Pacing {
     simulated: f64,
 }
 
-/// How long a driver between commands holds simulated time back.
+/// How much processor time a runnable driver between commands may use
+/// while it holds simulated time back.
+pub const DRIVER_CPU_GRACE: Duration = Duration::from_millis(50);
+
+/// How long a runnable driver may be blocked (on a lock, say) and still
+/// hold simulated time back (wall time).
+pub const DRIVER_BLOCKED_GRACE: Duration = Duration::from_millis(5);
+
+/// How long a driver between commands holds simulated time back where the
+/// system does not say what its thread is doing (wall time).
 pub const DRIVER_GRACE: Duration = Duration::from_millis(2);
 
 /// What a waiting driver waits for.
@@ -99,6 +114,41 @@ struct Driver {
     awaits: Await,
     active: Instant,
     attached: bool,
+    /// The driver's thread and its processor time when it last stopped
+    /// waiting.
+    watch: Option<(ThreadWatch, Duration)>,
+    /// When the driver's thread was first seen blocked since it last ran.
+    blocked_since: Option<Instant>,
+}
+
+impl Driver {
+    /// True while the driver, between commands, may still send the next
+    /// one at this simulated moment.
+    ///
+    /// A thread blocked for a moment only (a lock another thread holds for
+    /// a few instructions) still counts as computing; one blocked for
+    /// [`DRIVER_BLOCKED_GRACE`] waits for something else and lets go.
+    fn computing(&mut self, now: Instant, entering: &[i32]) -> bool {
+        let Some((thread, since)) = self.watch else {
+            return now.duration_since(self.active) < DRIVER_GRACE;
+        };
+        let within_grace = || {
+            thread
+                .cpu_time()
+                .is_some_and(|used| used.saturating_sub(since) < DRIVER_CPU_GRACE)
+        };
+        match (entering.contains(&thread.tid()), thread.is_runnable()) {
+            (true, _) | (_, Some(true)) => {
+                self.blocked_since = None;
+                within_grace()
+            }
+            (false, Some(false)) => {
+                let blocked = *self.blocked_since.get_or_insert(now);
+                now.duration_since(blocked) < DRIVER_BLOCKED_GRACE && within_grace()
+            }
+            (false, None) => false, // the thread has ended
+        }
+    }
 }
 
 struct State {
@@ -108,16 +158,28 @@ struct State {
 }
 
 impl State {
+    /// Called by the driver's own thread, so that its watch is of the
+    /// thread that drives (a driver's name may pass to a new thread).
     fn set_waiting(&mut self, driver: u64, waiting: bool) {
         let entry = self.drivers.entry(driver).or_insert(Driver {
             waiting,
             awaits: Await::Nothing,
             active: Instant::now(),
             attached: false,
+            watch: None,
+            blocked_since: None,
         });
         entry.waiting = waiting;
         entry.awaits = Await::Nothing;
         entry.active = Instant::now();
+        entry.blocked_since = None;
+        if !waiting {
+            let thread = match entry.watch {
+                Some((thread, _)) if thread.is_current() => Some(thread),
+                _ => ThreadWatch::current(),
+            };
+            entry.watch = thread.and_then(|t| t.cpu_time().map(|used| (t, used)));
+        }
     }
 
     fn set_await(&mut self, driver: u64, awaits: Await) {
@@ -129,9 +191,9 @@ impl State {
     /// True if a driver that is not waiting may send a command soon.
     /// A driver whose wait is over holds time back too: it is about to
     /// return, and its next command belongs to this moment.
-    fn held_back(&self, now: Instant) -> bool {
+    fn held_back(&mut self, now: Instant, entering: &[i32]) -> bool {
         let cell = self.cell.as_ref();
-        self.drivers.values().any(|d| {
+        self.drivers.values_mut().any(|d| {
             if d.waiting {
                 match d.awaits {
                     Await::Nothing => false,
@@ -140,15 +202,41 @@ impl State {
                     Await::Time(until) => cell.is_some_and(|c| c.time() >= until),
                 }
             } else {
-                d.attached || now.duration_since(d.active) < DRIVER_GRACE
+                d.attached || d.computing(now, entering)
             }
         })
+    }
+}
+
+/// A thread held back first yields this many times, then sleeps between
+/// looks: on an idle machine the driver it waits for is back within a few
+/// yields, on a loaded one the sleep leaves it the processor.
+const HELD_BACK_YIELDS: u32 = 64;
+const HELD_BACK_SLEEP: Duration = Duration::from_micros(50);
+
+thread_local! {
+    static HELD_BACK_TURNS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+fn pause_while_held_back() {
+    let turns = HELD_BACK_TURNS.with(|turns| {
+        let n = turns.get().saturating_add(1);
+        turns.set(n);
+        n
+    });
+    if turns <= HELD_BACK_YIELDS {
+        std::thread::yield_now();
+    } else {
+        std::thread::sleep(HELD_BACK_SLEEP);
     }
 }
 
 pub struct SharedCell {
     state: Mutex<State>,
     mode: TimeMode,
+    /// The threads waiting for `state` right now: blocked, but on the cell
+    /// itself, so a driver among them is still between two of its calls.
+    entering: Mutex<Vec<i32>>,
 }
 
 impl SharedCell {
@@ -164,13 +252,27 @@ impl SharedCell {
                 drivers: HashMap::new(),
             }),
             mode,
+            entering: Mutex::new(Vec::new()),
         }
+    }
+
+    fn entering(&self) -> MutexGuard<'_, Vec<i32>> {
+        // Only pushes and removals of plain integers: never half-updated.
+        self.entering.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     fn lock(&self) -> MutexGuard<'_, State> {
         // A panic while stepping leaves a cell whose invariants we cannot
         // vouch for: treat it as closed rather than poison every caller.
-        match self.state.lock() {
+        let me = thread_watch::current_tid();
+        self.entering().push(me);
+        let locked = self.state.lock();
+        let mut entering = self.entering();
+        if let Some(at) = entering.iter().position(|tid| *tid == me) {
+            entering.swap_remove(at);
+        }
+        drop(entering);
+        match locked {
             Ok(guard) => guard,
             Err(poisoned) => {
                 let mut guard = poisoned.into_inner();
@@ -197,8 +299,17 @@ impl SharedCell {
         Ok(())
     }
 
-    /// Ends `attach`; the driver holds time back no longer.
+    /// Ends `attach`: from now on the driver holds time back only while it
+    /// computes between its calls, as a driver that never attached.
     pub fn detach(&self, driver: u64) {
+        let mut state = self.lock();
+        if let Some(entry) = state.drivers.get_mut(&driver) {
+            entry.attached = false;
+        }
+    }
+
+    /// The driver's thread has ended: it holds nothing back any more.
+    pub fn forget(&self, driver: u64) {
         self.lock().drivers.remove(&driver);
     }
 
@@ -217,11 +328,12 @@ impl SharedCell {
     /// The lock is released either way so other threads get their turn.
     fn advance(&self, mut state: MutexGuard<'_, State>) -> Result<(), WaitError> {
         let now = Instant::now();
-        if self.mode == TimeMode::Fast && state.held_back(now) {
+        if self.mode == TimeMode::Fast && state.held_back(now, &self.entering()) {
             drop(state);
-            std::thread::yield_now();
+            pause_while_held_back();
             return Ok(());
         }
+        HELD_BACK_TURNS.with(|turns| turns.set(0));
         let State { cell, pacing, .. } = &mut *state;
         let cell = cell.as_mut().ok_or(WaitError::Closed)?;
         if let TimeMode::Realtime(factor) = self.mode {
@@ -443,6 +555,57 @@ mod tests {
     #[test]
     fn realtime_and_fast_give_the_same_events() {
         assert_eq!(event_names(TimeMode::Fast), event_names(TimeMode::Realtime(20.0)));
+    }
+
+    /// Busy for `wall` of wall time, using processor time all along.
+    fn compute_for(wall: Duration) {
+        let start = Instant::now();
+        let mut x = 1u64;
+        while start.elapsed() < wall {
+            x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+        }
+    }
+
+    /// The simulated times at which `arm` started its commands.
+    fn starts(cell: &SharedCell, arm: &str) -> Vec<f64> {
+        cell.with(|c| {
+            c.events()
+                .iter()
+                .filter_map(|e| match &e.kind {
+                    EventKind::Started { arm: a, .. } if a == arm => Some(e.time),
+                    _ => None,
+                })
+                .collect()
+        })
+        .unwrap()
+    }
+
+    /// A driver that computes between two commands, far longer in wall
+    /// time than the wall-time grace, holds the clock: its second command
+    /// starts where its first ended, though another driver waits all along.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_computing_driver_holds_the_clock_and_a_blocked_one_lets_go() {
+        let cell = shared(TimeMode::Fast);
+        let waiter = {
+            let cell = Arc::clone(&cell);
+            std::thread::spawn(move || cell.wait(2, 30.0, &mut || true))
+        };
+        std::thread::sleep(Duration::from_millis(5));
+        cell.command(1, 0, "MJ 10,0,0,0,0", &mut || true).unwrap();
+        let first_end = cell.with(|c| c.time()).unwrap();
+        compute_for(Duration::from_millis(20));
+        cell.command(1, 0, "MJ 10,0,0,0,0", &mut || true).unwrap();
+        let computed = starts(&cell, "arm1");
+        assert!((computed[1] - first_end).abs() < 1e-9, "{computed:?} after {first_end}");
+        // Blocked in a sleep, the same driver lets the waiter step on.
+        let second_end = cell.with(|c| c.time()).unwrap();
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(
+            cell.with(|c| c.time()).unwrap() > second_end,
+            "a sleeping driver held the clock"
+        );
+        assert!(waiter.join().unwrap().is_ok());
     }
 
     #[test]
