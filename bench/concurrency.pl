@@ -75,7 +75,7 @@ message_costs(Rows) :-
     Rows = [ row('SEQ  O :: M', Seq),
              row('PAR_I  O :& M', ParI),
              row('PAR_II  O :<<: M, sync', ParII),
-             row('PAR_III  O << M (until all ran)', ParIII),
+             row('PAR_III  O :<< M (until all ran)', ParIII),
              row('bare queue round trip to a thread', Raw)
            ].
 
@@ -83,8 +83,8 @@ message_costs(Rows) :-
 %   the others, has signalled back.
 par_iii_round(N) :-
     thread_self(Me),
-    forall(between(1, N, _), bench_2 << echo(a, _)),
-    bench_2 << thread_signal_back(Me),
+    forall(between(1, N, _), bench_2 :<< echo(a, _)),
+    bench_2 :<< thread_signal_back(Me),
     thread_get_message(par_iii_done).
 
 method(thread_signal_back(Thread)) :-

@@ -73,7 +73,7 @@ main :-
              the_cell :& [run(robot_1, Cycles), run(robot_2, Cycles)]),
     run_with('PAR_II: robot_1 :<<: work, robot_2 :<<: work, sync',
              ( robot_1 :<<: work(Cycles), robot_2 :<<: work(Cycles), sync )),
-    run_with('PAR_III: robot_1 << work, robot_2 << work (each reports when done)',
+    run_with('PAR_III: robot_1 :<< work, robot_2 :<< work (each reports when done)',
              par_iii(Cycles)),
     robot_1 :: get_val(parts, P1),
     robot_2 :: get_val(parts, P2),
@@ -89,8 +89,8 @@ main :-
 %   PAR_III answers nothing: the robots report through a queue.
 par_iii(Cycles) :-
     message_queue_create(Queue),
-    robot_1 << work_and_report(Cycles, Queue),
-    robot_2 << work_and_report(Cycles, Queue),
+    robot_1 :<< work_and_report(Cycles, Queue),
+    robot_2 :<< work_and_report(Cycles, Queue),
     thread_get_message(Queue, done(_)),
     thread_get_message(Queue, done(_)),
     message_queue_destroy(Queue).

@@ -6,6 +6,7 @@
             (:&)/2,                     % +Receiver, +Messages
             par_i/3,                    % +Receiver, +Messages, +Timeout
             (:<<:)/2,                   % +Receiver, +Messages
+            (:<<)/2,                    % +Receiver, +Messages
             (<<)/2,                     % +Receiver, +Messages
             sync/0,
             sync/1,                     % +Timeout
@@ -37,7 +38,8 @@
             name_space/1,               % -Names
             op(600, xfy, ::),
             op(600, xfy, :&),
-            op(600, xfy, :<<:)
+            op(600, xfy, :<<:),
+            op(600, xfy, :<<)
           ]).
 :- use_module(proloop/names, [name_server/1, name_space/1]).
 :- use_module(proloop/objects).
@@ -65,11 +67,12 @@ messages sent with `Receiver :: Messages`.
     ?- robot_1 :: [swap, get_val(pos_nr1, P)].
     P = 2.
 
-The concurrent operators are :& (PAR_I), :<<: (PAR_II, with sync/0) and
-`<<` (PAR_III, which keeps its standard priority); critical sections
+The concurrent operators are `:&` (PAR_I), `:<<:` (PAR_II, with sync/0)
+and `:<<` (PAR_III; `<<` is accepted too); critical sections
 (library(proloop/critical)) keep robots that share a workspace apart.
 Instances that drive devices talk to them through the node's ports
-(library(proloop/ports)): `port :: write_robot(Command)` in a method.
+(library(proloop/ports)): `port :: write_robot(Command)` in a method,
+or the same send with any of the other three operators.
 
 @see library(proloop/objects), library(proloop/names),
      library(proloop/messages), library(proloop/ports)

@@ -352,10 +352,12 @@ test(section_released_after_deadlock, [true(Holder-Waiting == none-[])]) :-
 
 :- begin_tests(par_iii).
 
+%   Definition 4.4 of the book: `:<<` is PAR_III, concurrency between
+%   objects and between the methods of one list, the sender not waiting.
 test(methods_run_at_the_same_time) :-
     forall(between(1, 30, _),
            with_queues([A, B, Done],
-                       ( cw_1 << [meet_and_report(A, B, 5, Done),
+                       ( cw_1 :<< [meet_and_report(A, B, 5, Done),
                                   meet_and_report(B, A, 5, Done)],
                          thread_get_message(Done, R1),
                          thread_get_message(Done, R2),
@@ -365,9 +367,9 @@ test(methods_run_at_the_same_time) :-
 test(problems_are_kept_and_cleared, [true(Kept-Again == [async_error(cw_1, explode, exception(exploded)), async_error(cw_1, refuse, failed)]-[])]) :-
     async_errors(_),
     with_queues([Done],
-                ( cw_1 << explode,
-                  cw_1 << refuse,
-                  cw_1 << signal(Done, marker),
+                ( cw_1 :<< explode,
+                  cw_1 :<< refuse,
+                  cw_1 :<< signal(Done, marker),
                   thread_get_message(Done, marker, [timeout(5)]),
                   wait_errors(2) )),
     async_errors(Kept0),
@@ -434,8 +436,10 @@ test(new_messages_refused, [cleanup(reset_emergency_stop)]) :-
     catch(cw_1 :: echo(a, _), E1, true),
     catch(cw_1 :& echo(a, _), E2, true),
     catch(cw_1 :<<: echo(a, _), E3, true),
-    catch(cw_1 << echo(a, _), E4, true),
-    assertion([E1, E2, E3, E4] == [proloop_stopped, proloop_stopped, proloop_stopped, proloop_stopped]),
+    catch(cw_1 :<< echo(a, _), E4, true),
+    catch(cw_1 << echo(a, _), E5, true),
+    assertion([E1, E2, E3, E4, E5] == [proloop_stopped, proloop_stopped, proloop_stopped,
+                                       proloop_stopped, proloop_stopped]),
     assertion(emergency_stopped).
 
 test(reset_restores, [true(X == a)]) :-

@@ -74,11 +74,29 @@ test(method_calls_module_predicate, [true(memberchk(moved(tm_logged), Log))]) :-
     tm_log :: [set_val(pos_nr2, tm_logged), move_to(pos_nr2)],
     tm_log :: destroy,
     robot_log(Log).
-test(concurrency_operators_parse, [true(Functors == [(:&)/2, (:<<:)/2, (<<)/2])]) :-
+test(concurrency_operators_parse,
+     [true(Functors == [(:&)/2, (:<<:)/2, (:<<)/2, (<<)/2])]) :-
     read_in_this_module("robot_1 :& [a, b]", T1),
     read_in_this_module("robot_1 :<<: [a, b]", T2),
-    read_in_this_module("robot_1 << [a, b]", T3),
-    maplist([T, F/A]>>functor(T, F, A), [T1, T2, T3], Functors).
+    read_in_this_module("robot_1 :<< [a, b]", T3),
+    read_in_this_module("robot_1 << [a, b]", T4),
+    maplist([T, F/A]>>functor(T, F, A), [T1, T2, T3, T4], Functors).
+%   Definition 4.4 of the book: `:<<` is the PAR_III operator, declared
+%   like the other three; `:<<:` (Definition 4.3) stays one operator.
+test(definition_4_4_par_iii_operator,
+     [true(Ops-T1-T2-T3 == [op(600, xfy, (::)), op(600, xfy, (:&)), op(600, xfy, (:<<:)),
+                            op(600, xfy, (:<<))]
+                           -(:<<(a, [b]))
+                           -(:<<:(a, [b]))
+                           -','(:<<(a, m), :<<(b, n)))]) :-
+    findall(op(P, T, O),
+            ( member(O, [::, :&, :<<:, :<<]),
+              current_op(P, T, test_messages:O)
+            ),
+            Ops),
+    read_in_this_module("a :<< [b]", T1),
+    read_in_this_module("a :<<: [b]", T2),
+    read_in_this_module("a :<< m, b :<< n", T3).
 test(send_binds_tighter_than_conjunction, [true(T = (_ :: _, _ :: _))]) :-
     read_in_this_module("a :: m, b :: n", T).
 test(class_receives_create, [cleanup(tm_created :: destroy)]) :-

@@ -46,11 +46,18 @@ load_errors(Program, Errors) :-
     load_errors_file(File, Errors).
 
 load_errors_file(File, Errors) :-
+    load_error_places(File, Places),
+    findall(Term-Line, member(Term-at(File, Line), Places), Errors).
+
+%   load_error_places(+File, -Errors) loads File and collects the errors
+%   it prints as error(Formal, Context)-at(In, Line), wherever they are
+%   reported.
+load_error_places(File, Errors) :-
     retractall(captured(_, _, _)),
     setup_call_cleanup(assertz(capturing),
                        load_files(File, [if(true)]),
                        retractall(capturing)),
-    findall(Term-Line, retract(captured(Term, File, Line)), Errors).
+    findall(Term-at(In, Line), retract(captured(Term, In, Line)), Errors).
 
 :- begin_tests(classes).
 
@@ -91,6 +98,18 @@ test(classes_are_names, [true(subtract([cr_robot, cr_arm, cr_small_arm, object],
     name_space(Names).
 
 :- end_tests(classes).
+
+%   created_soon(+Name, +Tries) waits until an object named Name exists,
+%   looking Tries times at most.
+created_soon(Name, Tries) :-
+    (   name_space(Names),
+        memberchk(Name, Names)
+    ->  true
+    ;   Tries > 0
+    ->  sleep(0.001),
+        Tries1 is Tries - 1,
+        created_soon(Name, Tries1)
+    ).
 
 :- begin_tests(creation).
 
@@ -155,6 +174,42 @@ test(create_in_unknown_class, [error(existence_error(class, to_no_class))]) :-
     proloop_objects:create_instance(to_no_class, _, none).
 test(classes_understand_create_only, [error(existence_error(method, destroy/0), _)]) :-
     cr_arm :: destroy.
+
+%   Section 4.1.3 of the book: the creation methods belong to the root
+%   class object and are inherited by every class, so an instance creates
+%   an instance of its own class, by any operator (Examples 4.3 and 4.4:
+%   create(robot_1, 2) statically, `arm <Mode> [create(robot_1, 1)]`
+%   dynamically).
+
+test(example_4_4_instance_creates_by_seq,
+     [cleanup(to_by_instance :: destroy), true(Class-P == cr_arm-10)]) :-
+    cr_robot_1 :: create(to_by_instance, 1),
+    a_kind_of(to_by_instance, Class),
+    to_by_instance :: get_val(pos_nr1, P).
+test(example_4_4_instance_creates_by_par_i,
+     [cleanup(Name :: destroy), true(Class == cr_small_arm)]) :-
+    cr_small_1 :& [create(Name, none)],
+    a_kind_of(Name, Class).
+test(example_4_4_instance_creates_by_par_ii,
+     [cleanup(to_by_par_ii :: destroy), true(Class-Port == cr_arm-1)]) :-
+    cr_robot_1 :<<: [create(to_by_par_ii, 1)],
+    sync,
+    a_kind_of(to_by_par_ii, Class),
+    instance_port(to_by_par_ii, Port).
+test(example_4_4_instance_creates_by_par_iii,
+     [cleanup(to_by_par_iii :: destroy), true(Class == cr_arm)]) :-
+    cr_robot_1 :<< [create(to_by_par_iii, none)],
+    created_soon(to_by_par_iii, 10000),
+    a_kind_of(to_by_par_iii, Class).
+test(example_4_4_created_instance_creates_too,
+     [cleanup(Name :: destroy), true(Class == cr_arm)]) :-
+    cr_robot_1 :: create(Name, none),
+    Name :: create(Other, none),
+    call_cleanup(a_kind_of(Other, Class), Other :: destroy).
+test(instance_create_name_in_use, [error(permission_error(create, object, cr_small_1))]) :-
+    cr_robot_1 :: create(cr_small_1, none).
+test(instance_create_bad_port, [error(domain_error(port, 5))]) :-
+    cr_robot_1 :: create(to_bad_instance_port, 5).
 
 :- end_tests(creation).
 
@@ -294,6 +349,33 @@ test(messages_name_the_problem, [true(Texts == [true, true, true, true])]) :-
               "class bd_twice is declared already, at "
             ],
             Texts).
+
+%   Section 4.1.2 of the book writes the syntax of a method definition as
+%   method([<Name>(<[Arguments]>), <[Subgoals]>]); read literally, as one
+%   list, it is a head no message can reach.
+
+test(method_head_not_a_message,
+     [true(Errors =@= [ error(domain_error(method_head, [reset, [write_robot("RS")]]),
+                              method_declaration([reset, [write_robot("RS")]]))-at(File, 5),
+                        error(domain_error(method_head, [reset]),
+                              method_declaration([reset]))-at(File, 6),
+                        error(domain_error(method_head, []),
+                              method_declaration([]))-at(File, 7),
+                        error(domain_error(method_head, [reset|T]),
+                              method_declaration([reset|T]))-at(File, 8),
+                        error(type_error(callable, 4.2),
+                              method_declaration(4.2))-at(File, 9),
+                        error(instantiation_error, method_declaration(_))-at(File, 10)
+                      ])]) :-
+    program_file(bad_method_head, File),
+    load_error_places(File, Errors).
+test(method_head_not_a_message_rest_loads, [true(Signatures == [reset/0])]) :-
+    load_errors(bad_method_head, _),
+    findall(N/A, proloop_objects:method_def(bmh_robot, N, A, _), Signatures).
+test(method_head_not_a_message_text,
+     [true(sub_string(Text, _, _, _, "not a list; write method(Head, Subgoals)"))]) :-
+    load_errors(bad_method_head, [E-_|_]),
+    message_text(E, Text).
 
 bmf_inst_check :-
     load_errors(bad_method_first, _),

@@ -1,9 +1,12 @@
 /*  Tests of library(proloop/ports): connecting ports to devices and
-    port :: write_robot/read_robot in methods.
+    port Op write_robot/read_robot in methods, with every operator.
 */
 :- module(test_ports, []).
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(aggregate)).
+:- use_module(library(readutil)).
 :- use_module(library(proloop)).
 :- use_module(library(proloop/cell)).
 
@@ -17,6 +20,31 @@ method(receive(Reply)) :-
     port :: read_robot(Reply).
 method(unknown_port_message) :-
     port :: rewind.
+
+%   Example 4.2 of the book: reset :- port <Mode> [write_robot("RS")],
+%   where Mode is any of the message passing operators (`::` is the
+%   send/1 method above).
+method(reset(par_i), [port :& [write_robot("RS")]]).
+method(reset(par_ii), [port :<<: [write_robot("RS")]]).
+method(reset(par_iii), [port :<< [write_robot("RS")]]).
+method(reset(par_iii_second_spelling), [port << [write_robot("RS")]]).
+method(reset(par_i_timeout), [par_i(port, [write_robot("RS")], 30)]).
+
+method(par_i(Messages)) :-
+    port :& Messages.
+method(par_ii(Messages)) :-
+    port :<<: Messages.
+method(par_iii(Messages)) :-
+    port :<< Messages.
+method(post_then_write(Reply)) :-
+    port :<<: read_robot(Reply),
+    port :: write_robot("pong").
+method(stop_then(seq)) :-
+    emergency_stop,
+    port :: write_robot("RS").
+method(stop_then(par_iii)) :-
+    emergency_stop,
+    port :<< write_robot("RS").
 
 message_text(Term, Text) :-
     phrase('$messages':translate_message(Term), Lines),
@@ -36,6 +64,44 @@ with_default_cell(Cell, Goal) :-
 
 free_ports :-
     forall(between(1, 4, Port), disconnect_port(Port)).
+
+%   with_line(+Port, -In, :Goal) runs Goal with Port connected to a line
+%   that gives back what is written to it: a command written to the port
+%   is the next line of In, and the next reply of the port.
+with_line(Port, In, Goal) :-
+    free_ports,
+    pipe(In, Out),
+    setup_call_cleanup(connect_port(Port, stream(In, Out)),
+                       Goal,
+                       ( disconnect_port(Port), close(In), close(Out) )).
+
+%   next_line(+In, -Line) reads the next command from the line, waiting
+%   10 s at most: a command that never comes fails the test rather than
+%   hang it.
+next_line(In, Line) :-
+    wait_for_input([In], [In], 10),
+    read_line_to_string(In, Line0),
+    split_string(Line0, "", "\r", [Line]).
+
+%   async_errors_soon(+N, -Errors) waits until N PAR_III problems are
+%   kept, looking 10,000 times at most, and takes them, sorted.
+async_errors_soon(N, Errors) :-
+    async_errors_soon(N, 10000, Errors0),
+    msort(Errors0, Errors).
+
+async_errors_soon(N, Tries, Errors) :-
+    (   aggregate_all(count, proloop_messages:async_error_(_, _, _), Count),
+        Count >= N
+    ->  async_errors(Errors)
+    ;   Tries > 0
+    ->  sleep(0.001),
+        Tries1 is Tries - 1,
+        async_errors_soon(N, Tries1, Errors)
+    ).
+
+error_of(Goal, Error) :-
+    catch(Goal, Error0, true),
+    Error = Error0.
 
 with_instance(Name, Port, Goal) :-
     setup_call_cleanup(tp_device :: create(Name, Port),
@@ -215,3 +281,137 @@ test(foreign_errors_keep_their_messages) :-
              assertion(\+ sub_string(Text, _, _, _, "understands only")) )).
 
 :- end_tests(ports).
+
+%   Example 4.2 of the book sends to the port with any message passing
+%   mode, reset :- port <Mode> [write_robot("RS")].  The port takes each
+%   operator with the meaning it has for objects: PAR_II as Definition
+%   4.3, PAR_III as Definition 4.4 define them.
+
+:- begin_tests(port_operators).
+
+test(example_4_2_reset_through_port_par_i, [true(Line == "RS")]) :-
+    with_line(2, In, with_instance(tp_reset_par_i, 2,
+                                   ( tp_reset_par_i :: reset(par_i), next_line(In, Line) ))).
+test(example_4_2_reset_through_port_par_i_timeout, [true(Line == "RS")]) :-
+    with_line(2, In, with_instance(tp_reset_par_i_t, 2,
+                                   ( tp_reset_par_i_t :: reset(par_i_timeout),
+                                     next_line(In, Line) ))).
+test(example_4_2_reset_through_port_par_ii, [true(Line == "RS")]) :-
+    with_line(2, In, with_instance(tp_reset_par_ii, 2,
+                                   ( tp_reset_par_ii :: reset(par_ii), next_line(In, Line) ))).
+test(example_4_2_reset_through_port_par_iii, [true(Line == "RS")]) :-
+    with_line(2, In, with_instance(tp_reset_par_iii, 2,
+                                   ( tp_reset_par_iii :: reset(par_iii), next_line(In, Line) ))).
+test(example_4_2_reset_through_port_par_iii_second_spelling, [true(Line == "RS")]) :-
+    with_line(2, In, with_instance(tp_reset_par_iii2, 2,
+                                   ( tp_reset_par_iii2 :: reset(par_iii_second_spelling),
+                                     next_line(In, Line) ))).
+
+%   The port is self's, whichever thread writes: two instances on two
+%   ports each reach their own line.
+test(port_is_the_senders, [true(Lines == ["RS", "RS"])]) :-
+    free_ports,
+    pipe(In1, Out1),
+    pipe(In2, Out2),
+    setup_call_cleanup(
+        ( connect_port(1, stream(In1, Out1)), connect_port(3, stream(In2, Out2)) ),
+        with_instance(tp_own_1, 1,
+                      with_instance(tp_own_3, 3,
+                                    ( tp_own_3 :: reset(par_iii),
+                                      tp_own_1 :: reset(par_ii),
+                                      next_line(In1, L1),
+                                      next_line(In2, L2) ))),
+        ( free_ports, maplist(close, [In1, Out1, In2, Out2]) )),
+    Lines = [L1, L2].
+
+%   PAR_I: the messages run at the same time and the sender waits for
+%   all; the read gets the line that the write puts on it, which it could
+%   not one after another in this order.
+test(par_i_messages_at_the_same_time, [true(Reply == "ping")]) :-
+    with_line(2, _, with_instance(tp_par_i, 2,
+                                  tp_par_i :: par_i([read_robot(Reply), write_robot("ping")]))).
+
+%   PAR_II: the list is posted and the sender goes on (here it writes the
+%   line the posted read waits for); the reply is bound at the sync the
+%   method does before it returns.
+test(par_ii_sender_goes_on_results_at_sync, [true(Reply == "pong")]) :-
+    with_line(2, _, with_instance(tp_par_ii, 2, tp_par_ii :: post_then_write(Reply))).
+test(par_ii_list_in_order, [true(X-Y == "a"-"b")]) :-
+    with_line(2, _, with_instance(tp_par_ii_order, 2,
+                                  tp_par_ii_order :: par_ii([ write_robot("a"), write_robot("b"),
+                                                              read_robot(X), read_robot(Y) ]))).
+
+test(par_i_error_rethrown, [error(type_error(text, 42), _)]) :-
+    with_line(2, _, with_instance(tp_par_i_42, 2, tp_par_i_42 :: par_i([write_robot(42)]))).
+test(par_i_unknown_message, [error(existence_error(method, rewind/0), port(tp_par_i_rw, rewind))]) :-
+    with_line(2, _, with_instance(tp_par_i_rw, 2, tp_par_i_rw :: par_i([rewind]))).
+test(par_ii_error_at_sync, [error(type_error(text, 42), _)]) :-
+    with_line(2, _, with_instance(tp_par_ii_42, 2, tp_par_ii_42 :: par_ii([write_robot(42)]))).
+
+%   As every message, a port message is refused during an emergency stop.
+test(seq_refused_in_emergency_stop,
+     [true(E == proloop_stopped), cleanup(reset_emergency_stop)]) :-
+    with_line(2, _, with_instance(tp_stop_seq, 2,
+                                  ( catch(tp_stop_seq :: stop_then(seq), E, true),
+                                    reset_emergency_stop ))).
+test(par_iii_refused_in_emergency_stop,
+     [true(E == proloop_stopped), cleanup(reset_emergency_stop)]) :-
+    with_line(2, _, with_instance(tp_stop_par_iii, 2,
+                                  ( catch(tp_stop_par_iii :: stop_then(par_iii), E, true),
+                                    reset_emergency_stop ))).
+
+%   PAR_III: no result, problems are kept for async_errors/1 under the
+%   receiver port(Self).
+test(par_iii_problems_kept,
+     [Errors = [ async_error(port(tp_par_iii_bad), rewind,
+                             exception(error(existence_error(method, rewind/0),
+                                             port(tp_par_iii_bad, rewind)))),
+                 async_error(port(tp_par_iii_bad), write_robot(42),
+                             exception(error(type_error(text, 42), _)))
+               ]]) :-
+    async_errors(_),
+    with_line(2, _, with_instance(tp_par_iii_bad, 2,
+                                  ( tp_par_iii_bad :: par_iii([write_robot(42), rewind]),
+                                    async_errors_soon(2, Errors) ))).
+
+%   Whose port and which device are settled in the sender, when it sends:
+%   a missing or unconnected port raises there, whatever the operator.
+test(concurrent_send_without_port,
+     [true(Errors == [E, E, E])]) :-
+    E = error(existence_error(port, tp_no_port), port(tp_no_port, none)),
+    with_instance(tp_no_port, none,
+                  maplist([M, Error]>>error_of(tp_no_port :: M, Error),
+                          [ par_i([write_robot("RS")]), par_ii([write_robot("RS")]),
+                            par_iii([write_robot("RS")]) ],
+                          Errors)).
+test(concurrent_send_port_not_connected,
+     [true(Errors == [E, E, E])]) :-
+    free_ports,
+    E = error(existence_error(port_connection, 4), port(tp_port_four, 4)),
+    with_instance(tp_port_four, 4,
+                  maplist([M, Error]>>error_of(tp_port_four :: M, Error),
+                          [ par_i([write_robot("RS")]), par_ii([write_robot("RS")]),
+                            par_iii([write_robot("RS")]) ],
+                          Errors)).
+test(concurrent_send_bad_messages,
+     [true(Errors =@= [ error(type_error(list, [write_robot("RS")|T]),
+                              port(tp_bad_list, [write_robot("RS")|T])),
+                        error(instantiation_error, port(tp_bad_list, _)),
+                        error(type_error(callable, 42), port(tp_bad_list, 42))
+                      ])]) :-
+    with_line(2, _, with_instance(tp_bad_list, 2,
+                                  maplist([M, Error]>>error_of(tp_bad_list :: M, Error),
+                                          [ par_iii([write_robot("RS")|T]),
+                                            par_ii([write_robot("RS"), _]),
+                                            par_i([write_robot("RS"), 42]) ],
+                                          Errors))).
+
+%   The port's mailbox goes with its instance.
+test(port_mailbox_goes_with_instance, [true(Left == [])]) :-
+    with_line(2, _,
+              ( with_instance(tp_mailbox, 2,
+                              ( tp_mailbox :: reset(par_ii),
+                                assertion(proloop_mailbox:mailbox_(port(tp_mailbox), _, _)) )),
+                findall(Q, proloop_mailbox:mailbox_(port(tp_mailbox), Q, _), Left) )).
+
+:- end_tests(port_operators).

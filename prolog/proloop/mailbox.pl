@@ -22,7 +22,9 @@ message queue served by a persistent thread of its own, which runs the
 lists in the order they arrive.  So the lists one sender posts to one
 receiver run one after another, in order, and different receivers run
 at the same time.  The thread ends and the queue goes when the object is
-destroyed (close_mailbox/1).
+destroyed (close_mailbox/1).  The port of an instance, port(Instance),
+is a receiver of its own (library(proloop/ports)), whose mailbox goes
+with the instance.
 
 A sender keeps the lists it posted and has not synced yet.  sync/0 waits
 for them and unifies each instantiated copy with the sender's term: this
@@ -150,15 +152,22 @@ post_request(Receiver, Me, Job, Local, Id) :-
     nb_setval('$proloop_next', Next).
 
 % A mailbox is opened only for a receiver that exists: one opened after
-% its object was destroyed would never be closed.
+% its object was destroyed would never be closed.  The port of an
+% instance, port(Instance), lives as long as the instance.
 mailbox(Receiver, Template-_, Queue, Thread) :-
     (   mailbox_(Receiver, Queue0, Thread0)
     ->  Queue = Queue0,
         Thread = Thread0
-    ;   name_entry(Receiver, _, _)
+    ;   receiver_object(Receiver, Object),
+        name_entry(Object, _, _)
     ->  open_mailbox(Receiver, Queue, Thread)
     ;   receiver_error(existence_error(object, Receiver), Receiver, Template)
     ).
+
+receiver_object(port(Instance), Object) :-
+    !,
+    Object = Instance.
+receiver_object(Object, Object).
 
 open_mailbox(Receiver, Queue, Thread) :-
     message_queue_create(Queue),

@@ -6,6 +6,7 @@
             (:&)/2,                     % +Receiver, +Messages
             par_i/3,                    % +Receiver, +Messages, +Timeout
             (:<<:)/2,                   % +Receiver, +Messages
+            (:<<)/2,                    % +Receiver, +Messages
             (<<)/2,                     % +Receiver, +Messages
             sync/0,
             sync/1,                     % +Timeout
@@ -16,7 +17,8 @@
             emergency_stopped/0,
             op(600, xfy, ::),
             op(600, xfy, :&),
-            op(600, xfy, :<<:)
+            op(600, xfy, :<<:),
+            op(600, xfy, :<<)
           ]).
 :- use_module(library(error)).
 :- use_module(library(apply)).
@@ -38,7 +40,12 @@ concurrency.  Messages is one message or a list of messages.
 | `O :: Ms` (SEQ)      | no  | one after another  | yes | bindings at once |
 | `O :& Ms` (PAR_I)    | no  | all at the same time | yes, for all | bindings at once |
 | `O :<<: Ms` (PAR_II) | yes | one after another  | no  | bindings at sync |
-| `O << Ms` (PAR_III)  | yes | all at the same time | no | none |
+| `O :<< Ms` (PAR_III) | yes | all at the same time | no | none |
+
+These are the book's operators, but for PAR_I: the book's `:` is module
+qualification in SWI-Prolog, so PAR_I is spelt `:&`.  `O << Ms` is
+accepted as a second spelling of `O :<< Ms`, with the standard priority
+of `<<`.
 
 SEQ runs in the caller's thread.  PAR_I and PAR_III run on the worker
 pool of library(proloop/workers); PAR_II lists go to the receiver's
@@ -52,9 +59,11 @@ needs the receiver's name.  The operators differ in which thread runs
 that delivery and when the sender waits for it; they do not differ in
 how a method is found.
 
-In a module that loads library(proloop), a send whose message (or list
-of messages) is written out in the source is compiled to direct calls of
-the dispatch predicates; other sends go through the run-time path.
+In a module that loads library(proloop), a SEQ send whose message (or
+list of messages) is written out in the source is compiled to direct
+calls of the dispatch predicates; other sends go through the run-time
+path.  In a method body, `port Op Messages` sends to the port of self
+with any of the operators (library(proloop/ports)).
 */
 
 %!  ::(+Receiver, +Messages) is nondet.
@@ -165,7 +174,7 @@ deliver_all([Message|Messages], Receiver) :-
     !,
     deliver_all(Messages, Receiver).
 
-%!  <<(+Receiver, +Messages) is det.
+%!  :<<(+Receiver, +Messages) is det.
 %
 %   PAR_III: starts every message of Messages at the same time on the
 %   worker pool and goes on; no bindings come back.  A message that
@@ -173,10 +182,18 @@ deliver_all([Message|Messages], Receiver) :-
 %   async_errors/1.  Either every message starts or, if one cannot be
 %   copied (a cyclic term), none does.
 
-Receiver << Messages :-
+Receiver :<< Messages :-
     checked_send(Receiver, Messages, List),
     maplist(detached_delivery(Receiver), List, Jobs),
     run_detached(Jobs).
+
+%!  <<(+Receiver, +Messages) is det.
+%
+%   The same as `Receiver :<< Messages`, with the operator of standard
+%   priority 400.
+
+Receiver << Messages :-
+    Receiver :<< Messages.
 
 detached_delivery(Receiver, Message,
                   async(Receiver, Message)-(proloop_dispatch:deliver(Receiver, Message))).

@@ -49,7 +49,8 @@ program module, the receiver being the last argument, so clause indexing
 on the method's own arguments works as for any predicate.
 
 The root class `object` gives every instance get_val/2, set_val/2,
-class/1 and destroy/0; every class understands create(Name, Port).
+class/1, destroy/0 and create(Name, Port), which creates an instance of
+the receiver's class; every class understands create(Name, Port) too.
 
 Instance variables are dynamic facts indexed on instance and variable.
 Writes are serialised by a mutex and add the new value before they
@@ -208,9 +209,10 @@ tear_down_instance(Name) :-
     retractall(port(Name, _)).
 
 % What every receiver, class or instance, may have acquired: nothing of
-% it outlives the object.
+% it outlives the object, not even the mailbox of its port.
 release_receiver(Name) :-
     close_mailbox(Name),
+    close_mailbox(port(Name)),
     destroy_object_lock(Name),
     unbind_receiver(Name).
 
@@ -227,6 +229,9 @@ release_receiver(Name) :-
     a_kind_of(Self, Class).
 'object::destroy'(Self) :-
     destroy_instance(Self).
+'object::create'(Name, Port, Self) :-
+    a_kind_of(Self, Class),
+    create_instance(Class, Name, Port).
 
 'class::create'(Name, Port, Class) :-
     create_instance(Class, Name, Port).
@@ -240,7 +245,8 @@ declare_root_class :-
                ( register_name(object, class, local,
                                assertz(class_def(object, none, [], proloop_objects,
                                                  File, Line))),
-                 forall(member(Name/Arity, [get_val/2, set_val/2, class/1, destroy/0]),
+                 forall(member(Name/Arity, [get_val/2, set_val/2, class/1, destroy/0,
+                                            create/2]),
                         ( atom_concat('object::', Name, Implementation),
                           assertz(method_def(object, Name, Arity,
                                              proloop_objects:Implementation))
@@ -465,12 +471,7 @@ unique_variables([Name = _|Vars], Seen, Declaration) :-
     ).
 
 define_method(Head, Body, Module, File, Clauses) :-
-    (   callable(Head)
-    ->  functor(Head, Name, Arity)
-    ;   var(Head)
-    ->  throw(error(instantiation_error, method_declaration(Head)))
-    ;   throw(error(type_error(callable, Head), method_declaration(Head)))
-    ),
+    method_head(Head, Name, Arity),
     (   current_program_class(File, Class)
     ->  true
     ;   throw(error(existence_error(class_declaration, Name/Arity),
@@ -485,7 +486,7 @@ define_method(Head, Body, Module, File, Clauses) :-
         ImplementationHead =.. [Implementation|ImplementationArguments],
         replace_self(Body, Self, Body1),
         method_body(Body1, Self, Father, Module, MethodBody0),
-        activation_body(MethodBody0, Module, MethodBody),
+        activation_body(Body1, MethodBody0, Module, MethodBody),
         ImplementationArity is Arity + 1,
         Clauses = [ (:- discontiguous(Implementation/ImplementationArity)),
                     (ImplementationHead :- MethodBody)
@@ -499,10 +500,25 @@ define_method(Head, Body, Module, File, Clauses) :-
         )
     ).
 
-% A body that posts PAR_II lists syncs them before the method returns,
-% so that their results are never lost; other bodies pay nothing for it.
-activation_body(Body, Module, Activation) :-
-    (   sub_term(Post, Body),
+% A head names the message the method answers: an atom or a compound.
+% A list is callable too, but no send can mean the message '[|]'/2 or
+% [], so it is the mistake of writing head and subgoals as one list.
+method_head(Head, Name, Arity) :-
+    (   var(Head)
+    ->  throw(error(instantiation_error, method_declaration(Head)))
+    ;   ( Head == [] ; Head = [_|_] )
+    ->  throw(error(domain_error(method_head, Head), method_declaration(Head)))
+    ;   callable(Head)
+    ->  functor(Head, Name, Arity)
+    ;   throw(error(type_error(callable, Head), method_declaration(Head)))
+    ).
+
+% A body that posts PAR_II lists, to objects or to the port, syncs them
+% before the method returns, so that their results are never lost; other
+% bodies pay nothing for it.  The posts are looked for in the body as
+% written, where they are still `Receiver :<<: Messages`.
+activation_body(Written, Body, Module, Activation) :-
+    (   sub_term(Post, Written),
         compound(Post),
         compound_name_arity(Post, ':<<:', 2)
     ->  Activation = proloop_mailbox:sync_activation(Module:Body)
@@ -523,7 +539,7 @@ replace_self_(Self, Term, Replaced) :-
     replace_self(Term, Self, Replaced).
 
 % Rewrites the goals of a method body: get_val/2, set_val/2,
-% super :: Messages and port :: Messages need self and the class, which
+% super :: Messages and port Op Messages need self and the class, which
 % only the method knows.
 % Arguments of meta-predicates are goals too.
 method_body(Goal, _, _, _, Goal) :-
@@ -545,8 +561,11 @@ method_body(Receiver :: Messages, Self, Father, _,
             proloop_objects:send_super(Father, Messages, Self)) :-
     Receiver == super,
     !.
-method_body(Receiver :: Messages, Self, _, _,
-            proloop_ports:port_send(Self, Messages)) :-
+method_body(Send, Self, _, _, proloop_ports:port_send(Operator, Self, Messages)) :-
+    sent_to_port(Send, Operator, Messages),
+    !.
+method_body(par_i(Receiver, Messages, Timeout), Self, _, _,
+            proloop_ports:port_par_i(Self, Messages, Timeout)) :-
     Receiver == port,
     !.
 method_body(Goal, Self, Father, Module, Expanded) :-
@@ -559,6 +578,21 @@ method_body(Goal, Self, Father, Module, Expanded) :-
     maplist(meta_argument(Self, Father, Module), Specs, Arguments, Expanded1),
     Expanded =.. [Name|Expanded1].
 method_body(Goal, _, _, _, Goal).
+
+% `port Op Messages` sends to the port of self with any operator; self
+% is only known here, in the method, so this is where the port is named.
+% `<<` is PAR_III as `:<<` is.
+sent_to_port(Send, Operator, Messages) :-
+    compound(Send),
+    compound_name_arguments(Send, Written, [Receiver, Messages]),
+    Receiver == port,
+    send_operator(Written, Operator).
+
+send_operator(::, ::).
+send_operator(:&, :&).
+send_operator(:<<:, :<<:).
+send_operator(:<<, :<<).
+send_operator(<<, :<<).
 
 method_body_pair(Self, Father, Module, Goal-Expanded) :-
     method_body(Goal, Self, Father, Module, Expanded).
@@ -630,6 +664,10 @@ method_problem(existence_error(class_declaration, _)) -->
 method_problem(type_error(list, Subgoals)) -->
     !,
     [ 'the subgoals must be a list, found ~q'-[Subgoals] ].
+method_problem(domain_error(method_head, _)) -->
+    !,
+    [ 'a method head is Name or Name(Arguments...), not a list; ',
+      'write method(Head, Subgoals) or method(Head) :- Body' ].
 method_problem(Formal) -->
     '$messages':translate_message(error(Formal, context(_, _))).
 

@@ -11,6 +11,10 @@
 :- use_module(library(readutil)).
 :- use_module(library(pairs), [pairs_keys_values/3]).
 :- use_module(objects, [instance_port/2]).
+:- use_module(messages, [emergency_stopped/0]).
+:- use_module(mailbox, [post/3]).
+:- use_module(workers, [run_concurrently/2, run_detached/1]).
+:- use_module(deadline, [default_timeout/1, must_be_timeout/1]).
 :- autoload(cell, [cell_arms/2, cell_command/4, cell_description/2,
                    cell_read_barcode/3]).
 
@@ -38,6 +42,17 @@ understands two messages:
 
     method(where(Reply)) :-
         port :: [write_robot("WH"), read_robot(Reply)].
+
+`port` is a receiver like an object, and takes every operator with the
+same meaning: `port :& Ms` runs the messages at the same time on the
+worker pool and waits for them, `port :<<: Ms` posts them, in order, to
+the port's mailbox and gets their bindings at the next sync/0 (which the
+method does before it returns), and `port :<< Ms` (or `port << Ms`)
+starts them on the worker pool and goes on, its failures and exceptions
+kept for async_errors/1 as those of receiver port(Self).  Whose port it
+is and the device behind it are settled when the method sends, in its
+thread, so a send to a port that is missing or not connected raises
+there; the messages then reach that device whichever thread runs them.
 
 The devices are
 
@@ -191,37 +206,91 @@ must_be_device(Port, Device) :-
 
 
                  /*******************************
-                 *       PORT :: MESSAGES       *
+                 *        PORT OP MESSAGES      *
                  *******************************/
 
-%   port_send(+Self, +Messages) is what `port :: Messages` in a method
-%   body compiles to: the messages go, one after another, to the device
-%   connected to Self's port.
+%   port_send(+Operator, +Self, +Messages) is what `port Operator
+%   Messages` in a method body of Self compiles to, Operator one of `::`,
+%   `:&`, `:<<:` and `:<<`.  The concurrent operators make in the sender
+%   the checks a send to an object makes there (library(proloop/messages)),
+%   and settle the device there too.
 
-port_send(Self, Messages) :-
+port_send(::, Self, Messages) :-
+    port_messages(Self, Messages, List),
+    maplist(port_message(Self), List).
+port_send(:&, Self, Messages) :-
+    default_timeout(Timeout),
+    port_par_i(Self, Messages, Timeout).
+port_send(:<<:, Self, Messages) :-
+    checked_port_send(Self, Messages, List, Port, Device),
+    post(port(Self), List,
+         proloop_ports:maplist(port_delivery(Self, Port, Device), List)).
+port_send(:<<, Self, Messages) :-
+    checked_port_send(Self, Messages, List, Port, Device),
+    maplist(detached_port_job(Self, Port, Device), List, Jobs),
+    run_detached(Jobs).
+
+%   port_par_i(+Self, +Messages, +Timeout) is what par_i(port, Messages,
+%   Timeout) in a method body of Self compiles to.
+
+port_par_i(Self, Messages, Timeout) :-
+    must_be_timeout(Timeout),
+    checked_port_send(Self, Messages, List, Port, Device),
+    maplist(port_job(Self, Port, Device), List, Jobs),
+    run_concurrently(Jobs, Timeout).
+
+port_job(Self, Port, Device, Message,
+         Message-(proloop_ports:port_delivery(Self, Port, Device, Message))).
+
+detached_port_job(Self, Port, Device, Message,
+                  async(port(Self), Message)-(proloop_ports:port_delivery(Self, Port, Device, Message))).
+
+port_messages(Self, Messages, List) :-
     (   var(Messages)
     ->  throw(error(instantiation_error, port(Self, Messages)))
     ;   is_list(Messages)
-    ->  maplist(port_message(Self), Messages)
+    ->  List = Messages
     ;   Messages = [_|_]
     ->  throw(error(type_error(list, Messages), port(Self, Messages)))
-    ;   port_message(Self, Messages)
+    ;   List = [Messages]
+    ).
+
+checked_port_send(Self, Messages, List, Port, Device) :-
+    not_stopped,
+    port_messages(Self, Messages, List),
+    maplist(callable_port_message(Self), List),
+    instance_connection(Self, Port, Device).
+
+callable_port_message(Self, Message) :-
+    (   var(Message)
+    ->  throw(error(instantiation_error, port(Self, Message)))
+    ;   callable(Message)
+    ->  true
+    ;   throw(error(type_error(callable, Message), port(Self, Message)))
     ).
 
 port_message(Self, Message) :-
-    (   var(Message)
-    ->  throw(error(instantiation_error, port(Self, Message)))
-    ;   Message = write_robot(Command)
-    ->  instance_connection(Self, Port, Device),
-        write_robot(Device, Self, Port, Command)
+    callable_port_message(Self, Message),
+    instance_connection(Self, Port, Device),
+    port_delivery(Self, Port, Device, Message).
+
+% A port message is refused during an emergency stop, as a message to an
+% object is, whichever thread delivers it.
+port_delivery(Self, Port, Device, Message) :-
+    not_stopped,
+    (   Message = write_robot(Command)
+    ->  write_robot(Device, Self, Port, Command)
     ;   Message = read_robot(Reply)
-    ->  instance_connection(Self, Port, Device),
-        read_robot(Device, Self, Port, Reply0),
+    ->  read_robot(Device, Self, Port, Reply0),
         Reply = Reply0
-    ;   callable(Message)
-    ->  functor(Message, Name, Arity),
+    ;   functor(Message, Name, Arity),
         throw(error(existence_error(method, Name/Arity), port(Self, Message)))
-    ;   throw(error(type_error(callable, Message), port(Self, Message)))
+    ).
+
+not_stopped :-
+    (   emergency_stopped
+    ->  throw(proloop_stopped)
+    ;   true
     ).
 
 write_robot(arm(Cell, Arm), _Self, Port, Command) :-
