@@ -11,6 +11,7 @@
 :- use_module(library(readutil)).
 :- use_module(library(sgml)).
 :- use_module(library(proloop/gantt)).
+:- use_module(library(proloop/task_graph), [read_schedule_in/4]).
 
 checkout(Top) :-
     module_property(test_examples, file(Here)),
@@ -43,8 +44,28 @@ test(kinematics_tour) :-
                     ["Forward transformation", "Backward transformation",
                      "out of reach", "pure Prolog"]).
 
+%   The tour labels what it shows with the book's numbers: Example 4.2
+%   reset, 4.3 static and 4.4 dynamic creation, 4.5 a_kind_of, 4.6 the
+%   clauses of an instance, 4.7 get_val, 4.8 set_val.
 test(class_tour) :-
-    runs_and_prints('class_tour.pl', ["robot_1", "pos_nr2 = 20"]).
+    example_output('class_tour.pl', Status, Output),
+    assertion(Status == 0),
+    forall(member(Fragment,
+                  [ "Example 4.2: reset :- port <Mode> [write_robot(\"RS\")]",
+                    "robot_1 :: reset(par_iii)   PAR_III  port 2 received \"RS\"",
+                    "Example 4.3: static creation, by a directive of this file\n    :- arm :: create(robot_1, 2).",
+                    "Example 4.4: dynamic creation by a message\n    arm :<<: [create(robot_2, 1)]",
+                    "Example 4.5: creation adds the clause\n    a_kind_of(robot_2, arm).",
+                    "Example 4.6: the clauses of robot_1\n    a_kind_of(robot_1, arm).\n    inst(robot_1, pos_nr1, 1).\n    inst(robot_1, pos_nr2, 2).\n    inst(robot_1, gripstat, \"0\").",
+                    "Example 4.7: robot_1 :: get_val(pos_nr1, V)\n    V = 1",
+                    "Example 4.8: robot_1 :: set_val(pos_nr2, 20)",
+                    "pos_nr2 = 20",
+                    "robot_2 :: create(Arm, none) gives Arm = object_",
+                    ", a kind of arm"
+                  ]),
+           assertion(sub_string(Output, _, _, _, Fragment))),
+    aggregate_all(count, sub_string(Output, _, _, _, "port 2 received \"RS\""), Resets),
+    assertion(Resets == 4).
 
 test(two_robots_shared_space) :-
     runs_and_prints('two_robots_shared_space.pl',
@@ -119,6 +140,45 @@ test(schedule_examples) :-
     assertion(length(Slots, NA)),
     forall(member(slot(_, P, _, _), Slots), assertion(between(1, 3, P))),
     format(string(Reported), "checked back, it gives length ~d.", [Length]),
+    assertion(sub_string(Output, _, _, _, Reported)).
+
+%   chain_together(+Chain, +Allocation): the at/2 facts of the tasks of
+%   Chain follow one another in Allocation, in chain order, all on one
+%   processor.
+
+chain_together(Chain, Allocation) :-
+    findall(at(T, _), member(T, Chain), Facts),
+    append(_, Rest, Allocation),
+    append(Facts, _, Rest),
+    !,
+    Facts = [at(_, P)|_],
+    forall(member(at(_, Q), Facts), Q == P).
+
+%   The book's workflow: the allocate.pro that bestfirst/0 wrote reads
+%   back, checks against the problem of data/schedule.in and keeps every
+%   chain together, in order, on one processor.
+test(book_scheduling) :-
+    checkout(Top),
+    format(atom(AllocationFile), '~w/out/book_scheduling/allocate.pro', [Top]),
+    format(atom(Data), '~w/data/schedule.in', [Top]),
+    remove_file(AllocationFile),
+    example_output('book_scheduling.pl', Status, Output),
+    assertion(Status == 0),
+    assertion(sub_string(Output, _, _, _, "\nProcessors\n^\n")),
+    assertion(sub_string(Output, _, _, _, "\n|-------#")),
+    assertion(sub_string(Output, _, _, _, "on 2 processors\nP1   |")),
+    read_schedule_in(Data, Problem, 2, Info),
+    read_allocation(AllocationFile, Allocation),
+    check_allocation(Problem, Allocation, schedule(Length, _, _, Slots)),
+    Problem = problem(Tasks, _),
+    length(Tasks, NT),
+    assertion(length(Slots, NT)),
+    memberchk(chains(Chains), Info),
+    assertion(Chains \== []),
+    forall(member(Chain, Chains),
+           assertion(chain_together(Chain, Allocation))),
+    format(string(Reported), "checked back against the problem, it gives length ~d.",
+           [Length]),
     assertion(sub_string(Output, _, _, _, Reported)).
 
 test(simple_cell) :-

@@ -319,3 +319,154 @@ test(unbound_allocated_processor, [error(instantiation_error)]) :-
     check_allocation(P, [at(a, _), at(b, 1), at(c, 1), at(d, 1)], _).
 
 :- end_tests(allocation).
+
+%   The chart of the App. A listing: gantt/2 picks the scale (gant/2
+%   with mode 1 up to 34 time units, mode 0 up to 67), prepare/5 and
+%   gant_text/1 put the names that do not fit their bars on the line
+%   above, single_sched/3 and mode_put/5 draw the bars, ruler/4 the time
+%   axis of each processor with `#` where a bar ends, gant_ruler/1 the
+%   labels.
+
+:- dynamic book_warning/1.
+
+:- multifile user:message_hook/3.
+
+user:message_hook(proloop_gantt(Message), warning, _) :-
+    nb_current(test_gantt_capture, true),
+    assertz(book_warning(Message)).
+
+%   book_chart(+Schedule, +Options, -Lines, -Warnings): the lines the
+%   book's chart prints and the warnings it gives, kept off the terminal.
+
+book_chart(Schedule, Options, Lines, Warnings) :-
+    retractall(book_warning(_)),
+    setup_call_cleanup(
+        b_setval(test_gantt_capture, true),
+        chart_text(Schedule, [style(book)|Options], Text),
+        b_setval(test_gantt_capture, false)),
+    findall(W, retract(book_warning(W)), Warnings),
+    split_string(Text, "\n", "", Lines0),
+    once(append(Lines, [""], Lines0)).
+
+book_example(schedule(9, 9, optimal,
+                      [ slot(a, 1, 0, 4), slot(c, 1, 4, 6), slot(e, 1, 6, 9),
+                        slot(b, 2, 0, 3), slot(d, 2, 4, 9) ])).
+
+ruler(Marks, Line) :-
+    length(Codes, 68),
+    foldl(ruler_mark(Marks), Codes, 1, _),
+    format(string(Line), "|~s> t", [Codes]).
+
+ruler_mark(Marks, Code, Col, Next) :-
+    (   memberchk(Col, Marks)
+    ->  Code = 0'#
+    ;   Code = 0'-
+    ),
+    Next is Col + 1.
+
+:- begin_tests(gantt_book).
+
+test(listing_gant_mode_1_two_columns_a_unit) :-
+    book_example(S),
+    book_chart(S, [], Lines, Warnings),
+    Warnings == [],
+    ruler([8, 12, 18], Ruler1),
+    ruler([6, 8, 18], Ruler2),
+    Lines == [ "Processor 1: a 0-4, c 4-6, e 6-9",
+               "Processor 2: b 0-3, idle 3-4, d 4-9",
+               "Schedule length 9",
+               "",
+               "Processors",
+               "^",
+               "|",
+               "|---a---|-c-|--e--|",
+               Ruler1,
+               "|",
+               "|--b--| |----d----|",
+               Ruler2,
+               "    2   4   6   8  10  12  14  16  18  20  22  24  26  28  30  32  34" ].
+
+test(listing_gant_34_units_is_mode_1) :-
+    book_chart(schedule(34, 34, optimal, [slot(a, 1, 0, 34)]), [], Lines, []),
+    last(Lines, Labels),
+    sub_string(Labels, _, _, 0, "32  34"),
+    nth1(7, Lines, Bar),
+    string_length(Bar, 69).
+
+test(listing_gant_mode_0_one_column_a_unit) :-
+    S = schedule(40, 40, optimal,
+                 [slot(a, 1, 0, 40), slot(longer, 2, 10, 12), slot(x, 2, 12, 13),
+                  slot(y, 2, 13, 14)]),
+    book_chart(S, [], Lines, []),
+    once(append(_, ["Processors", "^"|Rows], Lines)),
+    ruler([40], Ruler1),
+    ruler([10, 12, 13, 14], Ruler2),
+    Rows == [ "|",
+              "|-------------------a-------------------|",
+              Ruler1,
+              "|         longer x y",
+              "|         |-|||",
+              Ruler2,
+              "    4   8  12  16  20  24  28  32  36  40  44  48  52  56  60  64  68" ].
+
+%   prepare/5 keeps a name inside its bar when the bar has room for it
+%   (Scale >= Len); gant_text/1 moves a name that would touch the one
+%   before it to one column after it.
+test(listing_prepare_names_above_their_bars) :-
+    S = schedule(6, 6, optimal,
+                 [slot(gripper, 1, 0, 1), slot(arm, 1, 1, 2), slot(vision, 1, 2, 6)]),
+    book_chart(S, [], Lines, []),
+    nth1(6, Lines, Above),
+    nth1(7, Lines, Bar),
+    Above == "|gripper arm",
+    Bar == "|-|-|vision-|".
+
+test(listing_gant_unused_processor_row) :-
+    book_chart(schedule(2, 2, optimal, [slot(a, 1, 0, 2)]), [processors(2)], Lines, []),
+    nth1(2, Lines, "Processor 2: no tasks"),
+    ruler([], Empty),
+    once(append(_, ["|", "|", Empty, _], Lines)).
+
+test(listing_gantt_schedule_too_long) :-
+    book_chart(schedule(68, 68, optimal, [slot(a, 1, 0, 68)]), [], Lines, Warnings),
+    Warnings == [book_chart(length(68))],
+    Lines == [ "Processor 1: a 0-68", "Schedule length 68" ].
+
+test(listing_gantt_67_units_fit) :-
+    book_chart(schedule(67, 67, optimal, [slot(a, 1, 0, 67)]), [], Lines, []),
+    memberchk("Processors", Lines).
+
+test(listing_gantt_too_many_processors) :-
+    findall(slot(T, P, 0, 1), ( between(1, 5, P), atom_concat(t, P, T) ), Slots),
+    book_chart(schedule(1, 1, optimal, Slots), [], Lines, Warnings),
+    Warnings == [book_chart(processors(5))],
+    length(Lines, 6),
+    \+ memberchk("Processors", Lines).
+
+test(book_chart_warning_text) :-
+    message_to_codes(proloop_gantt(book_chart(length(70))), Text),
+    contains(Text, "shorter than 68 time units, not 70").
+
+test(book_style_empty_schedule) :-
+    book_chart(schedule(0, 0, optimal, []), [], Lines, []),
+    Lines == [ "Schedule length 0", "", "Processors", "^",
+               "    2   4   6   8  10  12  14  16  18  20  22  24  26  28  30  32  34" ].
+
+test(unknown_style, [error(domain_error(gantt_style, fancy))]) :-
+    book_example(S),
+    gantt(S, [style(fancy)]).
+
+test(default_style_stays_the_default) :-
+    book_example(S),
+    with_output_to(string(Default), gantt(S, [width(60)])),
+    with_output_to(string(Named), gantt(S, [width(60), style(default)])),
+    with_output_to(string(Book), gantt(S, [width(60), style(book)])),
+    Default == Named,
+    Book \== Default,
+    contains(Default, "Length 9 (optimal, lower bound 9) on 2 processors").
+
+:- end_tests(gantt_book).
+
+message_to_codes(Message, Text) :-
+    phrase(prolog:message(Message), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)).

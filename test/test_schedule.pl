@@ -5,6 +5,11 @@
 :- use_module(library(lists)).
 :- use_module(library(pairs)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/bestfirst), [bestfirst_schedule/4]).
+:- use_module(library(proloop/gantt),
+              [write_allocation/2, read_allocation/2, check_allocation/3]).
+:- use_module(library(filesex)).
+:- use_module(lib/text_files).
 
 :- prolog_load_context(directory, Dir),
    directory_file_path(Dir, '../data/stg', Data),
@@ -157,6 +162,19 @@ test(propagation_respects_time_limit) :-
         50_000_000, Result),
     Result \== inference_limit_exceeded,
     valid_schedule(problem(Tasks, Precs), 4, S).
+
+%   Tasks of no time start together; their slots list a predecessor
+%   first, so the allocation written from them runs.
+test(zero_time_slots_predecessor_first) :-
+    Problem = problem([task(a, 0), task(b, 0)], [prec(b, a)]),
+    schedule(Problem, 1, S, []),
+    S = schedule(0, _, _, Slots),
+    Slots == [slot(b, 1, 0, 0), slot(a, 1, 0, 0)],
+    with_lines_file([], File,
+                    ( write_allocation(S, File),
+                      read_allocation(File, Allocation) )),
+    check_allocation(Problem, Allocation, Checked),
+    Checked == S.
 
 :- end_tests(edge_of_domain).
 
@@ -343,3 +361,169 @@ test(bad_resources, [throws(error(type_error(list(atom), r), _))]) :-
     schedule(problem([task(a, 1)], []), 1, _, [resources([a-r])]).
 
 :- end_tests(resources).
+
+
+%   The book's program (App. A): bestfirst runs start/2 (scan the file,
+%   unpack the chains, classify, best/5), prints the Gantt chart and
+%   writes allocate.pro with alloc_table/3, jet/2 writing a chain's
+%   tasks apart.
+
+book_schedule_in([ "[a/4, b/3, c/2, d/5, e/3].",
+                   "[[c/2, e/3]].",
+                   "2.",
+                   "100.",
+                   "[3/3, 0/5].",
+                   "(a, c)",
+                   "(b, e)",
+                   "(e, d)" ]).
+
+%   in_schedule_dir(+Lines, -Dir, :Goal): Goal runs with a fresh working
+%   directory Dir that holds schedule.in with Lines.
+
+in_schedule_dir(Lines, Dir, Goal) :-
+    tmp_file(bestfirst, Dir),
+    make_directory(Dir),
+    directory_file_path(Dir, 'schedule.in', In),
+    setup_call_cleanup(
+        ( setup_call_cleanup(open(In, write, Out),
+                             forall(member(L, Lines), format(Out, "~w~n", [L])),
+                             close(Out)),
+          working_directory(Old, Dir) ),
+        Goal,
+        ( working_directory(_, Old),
+          delete_directory_and_contents(Dir) )).
+
+read_book_file(Lines, Problem, P, Info) :-
+    with_lines_file(Lines, Path, read_schedule_in(Path, Problem, P, Info)).
+
+%   consecutive(+Names, +Allocation): the at/2 facts of Names follow one
+%   another in Allocation, on one processor.
+
+consecutive(Names, Allocation) :-
+    findall(at(N, _), member(N, Names), Facts),
+    append(_, Rest, Allocation),
+    append(Facts, _, Rest),
+    !,
+    Facts = [at(_, P)|_],
+    forall(member(at(_, Q), Facts), Q == P).
+
+:- begin_tests(bestfirst).
+
+test(listing_bestfirst_chart_and_allocate_pro) :-
+    book_schedule_in(Lines),
+    in_schedule_dir(Lines, Dir,
+                    ( with_output_to(string(Chart), bestfirst),
+                      read_allocation('allocate.pro', Allocation),
+                      read_schedule_in('schedule.in', Problem, 2, _),
+                      check_allocation(Problem, Allocation, Schedule) )),
+    assertion(\+ exists_directory(Dir)),
+    contains(Chart, "\nProcessors\n^\n"),
+    contains(Chart, "Schedule length 14\n"),
+    Schedule = schedule(14, _, _, _),
+    length(Allocation, 5).
+
+%   jet/2 writes at(c, P) and at(e, P) for the processor of the chain
+%   that unpack/5 made of them.
+test(listing_jet_writes_the_chain_apart) :-
+    book_schedule_in(Lines),
+    in_schedule_dir(Lines, _,
+                    ( with_output_to(string(_), bestfirst),
+                      read_allocation('allocate.pro', Allocation) )),
+    consecutive([c, e], Allocation).
+
+%   unpack/5 makes the chain one task: a successor of its first task
+%   waits for the whole chain, which runs back to back.
+test(listing_unpack_chain_as_one_task) :-
+    read_book_file([ "[p/1, q/5, x/5].", "[[p/1, q/5]].", "2.", "0.", "[].",
+                     "(p, x)" ], Problem, 2, Info),
+    bestfirst_schedule(Problem, 2, Info, schedule(Length, _, _, Slots)),
+    Length == 11,
+    memberchk(slot(p, P, 0, 1), Slots),
+    memberchk(slot(q, P, 1, 6), Slots),
+    memberchk(slot(x, _, 6, 11), Slots).
+
+%   classify/4 hands best/5 the class times: four tasks of class time 1
+%   go two to a processor, so d (3) shares one; the real times alone
+%   would put a, b and c beside d.
+test(listing_classify_search_plans_with_class_times) :-
+    Lines = [ "[a/1, b/1, c/1, d/3].", "[].", "2.", "0.", "[0/1]." ],
+    read_book_file(Lines, Problem, 2, Info),
+    bestfirst_schedule(Problem, 2, Info, schedule(Length, Lower, Status, _)),
+    Length == 4,
+    Lower == 3,
+    Status == feasible,
+    bestfirst_schedule(Problem, 2, [classes([])], schedule(Plain, _, _, _)),
+    Plain == 3.
+
+%   start/2 hands the time bound to best/5 with the classified tasks:
+%   in class times the example takes 15 (a, the chain and d are 5 each,
+%   one after another), in real times 14.
+test(listing_time_bound_in_class_times) :-
+    book_schedule_in(Lines),
+    read_book_file(Lines, Problem, 2, Info0),
+    selectchk(time_bound(_), Info0, time_bound(15), Info15),
+    bestfirst_schedule(Problem, 2, Info15, schedule(14, _, _, _)),
+    selectchk(time_bound(_), Info0, time_bound(14), Info14),
+    catch(bestfirst_schedule(Problem, 2, Info14, _), E, true),
+    E = error(domain_error(time_bound_at_least(15), 14), _),
+    error_text(E, Text),
+    contains(Text, "No schedule meets the time bound 14").
+
+test(time_bound_0_is_none) :-
+    book_schedule_in(Lines),
+    read_book_file(Lines, Problem, 2, Info0),
+    selectchk(time_bound(_), Info0, time_bound(0), Info),
+    bestfirst_schedule(Problem, 2, Info, schedule(14, _, _, _)).
+
+test(listing_bestfirst_too_short_a_bound_writes_nothing) :-
+    book_schedule_in(Lines0),
+    nth1(4, Lines0, _, Rest),
+    nth1(4, Lines, "10.", Rest),
+    in_schedule_dir(Lines, _,
+                    ( catch(with_output_to(string(_), bestfirst), E, true),
+                      ( exists_file('allocate.pro') -> Written = yes ; Written = no ) )),
+    E = error(domain_error(time_bound_at_least(15), 10), _),
+    Written == no.
+
+test(bestfirst_malformed_file) :-
+    book_schedule_in(Lines0),
+    nth1(5, Lines0, _, Rest),
+    nth1(5, Lines, "[3/3].", Rest),
+    in_schedule_dir(Lines, Dir,
+                    ( catch(bestfirst, E, true),
+                      ( exists_file('allocate.pro') -> Written = yes ; Written = no ) )),
+    E = error(syntax_error(task_graph(no_class(task(a), 4))), file(File, 5, _, _)),
+    directory_file_path(Dir, 'schedule.in', In),
+    same_file(File, In),
+    Written == no.
+
+%   With class times of 0 every task plans at time 0; the allocation
+%   still lists b, the predecessor, first, whatever the names' order.
+test(zero_class_times_keep_precedences) :-
+    read_book_file([ "[a/1, b/1].", "[].", "1.", "0.", "[0/0].", "(b, a)" ],
+                   Problem, 1, Info),
+    bestfirst_schedule(Problem, 1, Info, schedule(2, _, _, Slots)),
+    Slots == [slot(b, 1, 0, 1), slot(a, 1, 1, 2)].
+
+test(unknown_chain_task, [error(existence_error(task, z))]) :-
+    bestfirst_schedule(problem([task(a, 1)], []), 1, [chains([[a, z]])], _).
+
+test(empty_chain, [error(domain_error(chain, []))]) :-
+    bestfirst_schedule(problem([task(a, 1)], []), 1, [chains([[]])], _).
+
+test(task_in_two_chains, [error(permission_error(chain, task, a))]) :-
+    bestfirst_schedule(problem([task(a, 1), task(b, 1)], []), 1,
+                       [chains([[a, b], [a]])], _).
+
+test(unclassified_task, [error(existence_error(class, task(a)-4))]) :-
+    bestfirst_schedule(problem([task(a, 4)], []), 1, [classes([3/3])], _).
+
+:- end_tests(bestfirst).
+
+contains(Text, Part) :-
+    sub_string(Text, _, _, _, Part),
+    !.
+
+error_text(Error, Text) :-
+    phrase(prolog:translate_message(Error), Lines),
+    with_output_to(string(Text), print_message_lines(current_output, '', Lines)).

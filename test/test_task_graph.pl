@@ -173,96 +173,186 @@ test(bad_task, [error(type_error(task, foo))]) :-
 
 :- begin_tests(read_schedule_in).
 
-schedule_in([ "% the book's layout",
-              "[a, b, c, d].",
-              "[c, d].",
+%   The input part of the App. A listing reads schedule.in with scan/1,
+%   one line a term: the tasks, the dependent tasks, the processors,
+%   the time bound and the classes; then scan_prdcs asserts one
+%   precedence pair per line until the end of the file.
+
+schedule_in([ "[a/4, b/3, c/2, d/5, e/3].",
+              "[[c/2, e/3]].",
               "2.",
               "100.",
-              "[10-[a, b], 25-[c], 5-[d]].",
+              "[3/3, 0/5].",
               "(a, c)",
-              "(b, c).",
-              "",
-              "(c, d)" ]).
+              "(b, d)" ]).
 
-test(read) :-
-    schedule_in(Lines),
-    with_lines_file(Lines, Path, read_schedule_in(Path, Problem, P)),
-    P == 2,
-    Problem == problem([task(a, 10), task(b, 10), task(c, 25), task(d, 5)],
-                       [prec(a, c), prec(b, c), prec(c, d)]).
+replaced(No, Line, Lines) :-
+    schedule_in(L0),
+    nth1(No, L0, _, Rest),
+    nth1(No, Lines, Line, Rest).
 
 in_error(Lines, Line, Reason) :-
     with_lines_file(Lines, Path,
                     catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
-    E = error(syntax_error(task_graph(Reason)), file(Path, Line, _, _)).
+    E = error(syntax_error(task_graph(Reason)), file(File, Line, _, _)),
+    File == Path.
+
+test(listing_scan_five_header_lines) :-
+    schedule_in(Lines),
+    with_lines_file(Lines, Path, read_schedule_in(Path, Problem, P, Info)),
+    P == 2,
+    Problem == problem([task(a, 4), task(b, 3), task(c, 2), task(d, 5), task(e, 3)],
+                       [prec(a, c), prec(b, d), prec(c, e)]),
+    Info == [chains([[c, e]]), time_bound(100), classes([3/3, 0/5])].
+
+test(listing_scan_three_arguments) :-
+    schedule_in(Lines),
+    with_lines_file(Lines, Path, read_schedule_in(Path, problem(Tasks, _), 2)),
+    length(Tasks, 5).
+
+%   unpack/5 replaces a chain by one task named after its last member:
+%   a pair naming a member holds for the whole chain.
+test(listing_unpack_pairs_hold_for_the_chain) :-
+    with_lines_file([ "[a/1, c/2, e/3, x/1].", "[[c/2, e/3]].", "1.", "0.", "[].",
+                      "(a, e)", "(c, x)", "(c, e)", "(a, c)" ],
+                    Path, read_schedule_in(Path, problem(_, Precs), 1)),
+    Precs == [prec(a, c), prec(e, x), prec(c, e)].
+
+test(listing_unpack_pair_against_the_chain) :-
+    schedule_in(L0),
+    append(L0, ["(e, c)"], Lines),
+    in_error(Lines, 8, against_chain(e, c, [c, e])).
+
+%   tot_dep_time/4 sums the times of a chain as written there; they must
+%   be the task list's.
+test(listing_tot_dep_time_chain_time) :-
+    replaced(2, "[[c/2, e/4]].", Lines),
+    in_error(Lines, 2, chain_time(e, 4, 3)).
+
+test(listing_unpack_task_in_two_chains) :-
+    replaced(2, "[[c/2, e/3], [a/4, e/3]].", Lines),
+    in_error(Lines, 2, task_in_two_chains(e)).
+
+test(listing_unpack_unknown_chain_task) :-
+    replaced(2, "[[c/2, z/3]].", Lines),
+    in_error(Lines, 2, unknown_task(z)).
+
+test(listing_unpack_empty_chain) :-
+    replaced(2, "[[c/2, e/3], []].", Lines),
+    in_error(Lines, 2, expected(chain, [])).
+
+%   classify/4 runs after unpack/5, so a chain is classified by the sum
+%   of its times: c and e would each fall under 3/3, the chain of 5 not.
+test(listing_classify_chain_by_its_sum) :-
+    with_lines_file([ "[a/3, c/2, e/3].", "[[c/2, e/3]].", "1.", "0.", "[3/3].",
+                      "(a, c)" ], Path,
+                    catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
+    E = error(syntax_error(task_graph(no_class(chain([c, e]), 5))), file(Path, 5, _, _)).
+
+test(listing_convert_no_class) :-
+    replaced(5, "[3/3, 4/4].", Lines),
+    in_error(Lines, 5, no_class(task(d), 5)).
+
+test(listing_convert_bad_class) :-
+    replaced(5, "[3/3, 0-5].", Lines),
+    in_error(Lines, 5, task_class(0-5)).
+
+%   convert/3: the first class with T =< Bound, or with Bound 0, gives
+%   the class time; classify/4 with no classes keeps the times.
+test(listing_convert_first_class,
+     forall(member(Classes-Time-ClassTime,
+                   [ [3/3, 0/5]-3-3, [3/3, 0/5]-4-5, [3/3, 0/5]-0-3,
+                     [0/5, 3/3]-1-5, [2/2, 4/4, 0/6]-4-4, []-7-7 ]))) :-
+    class_time(Classes, Time, ClassTime).
+
+test(listing_convert_fails_without_class, [fail]) :-
+    class_time([3/3, 4/4], 5, _).
+
+test(listing_scan_task_without_time) :-
+    replaced(1, "[a, b, c, d, e].", Lines),
+    in_error(Lines, 1, expected(task, a)).
+
+test(duplicate_task) :-
+    replaced(1, "[a/4, b/3, c/2, d/5, e/3, a/1].", Lines),
+    in_error(Lines, 1, duplicate_task(a)).
+
+test(negative_task_time) :-
+    replaced(1, "[a/4, b/ -3, c/2, d/5, e/3].", Lines),
+    in_error(Lines, 1, expected(task, b/ -3)).
+
+test(bad_time_bound) :-
+    replaced(4, "-1.", Lines),
+    in_error(Lines, 4, expected(time_bound, -1)).
+
+test(bad_processors) :-
+    replaced(3, "two.", Lines),
+    in_error(Lines, 3, expected(processors, two)).
+
+test(absurd_processors) :-
+    replaced(3, "1000000000000000000000000000000.", Lines),
+    P is 10^30,
+    in_error(Lines, 3, expected(processors, P)).
+
+%   assert_precs aborts on an entry that is not a pair ("Input file
+%   format error"); here it is an error naming the line.
+test(listing_assert_precs_not_a_pair) :-
+    schedule_in(L0),
+    append(L0, ["[a, b]"], Lines),
+    in_error(Lines, 8, expected(pair, [a, b])).
 
 test(unknown_task_in_pair) :-
     schedule_in(L0),
-    append(L0, ["(d, e)"], Lines),
-    in_error(Lines, 11, unknown_task(e)).
+    append(L0, ["(d, z)"], Lines),
+    in_error(Lines, 8, unknown_task(z)).
 
-test(task_without_class) :-
+test(self_precedence) :-
     schedule_in(L0),
-    nth1(6, L0, _, Rest),
-    nth1(6, Lines, "[10-[a, b], 25-[c]].", Rest),
-    in_error(Lines, 6, no_class(d)).
-
-test(dependent_mismatch) :-
-    schedule_in(L0),
-    nth1(3, L0, _, Rest),
-    nth1(3, Lines, "[c].", Rest),
-    in_error(Lines, 3, dependent_tasks([c], [c, d])).
-
-test(bad_processors) :-
-    schedule_in(L0),
-    nth1(4, L0, _, Rest),
-    nth1(4, Lines, "two.", Rest),
-    in_error(Lines, 4, expected(processors, two)).
+    append(L0, ["(d, d)"], Lines),
+    in_error(Lines, 8, self_precedence(d)).
 
 test(short) :-
-    in_error([ "[a].", "[]." ], 2, missing_header_lines).
+    in_error([ "[a/1].", "[]." ], 2, missing_header_lines).
 
 test(comments_and_full_stops) :-
-    with_lines_file([ "[a, b]. % tasks", "[b].", "% the processors:", "2 % no full stop",
-                      "0.", "[1-[a, b]].", "(a, b) % one pair" ], Path,
+    with_lines_file([ "[a/1, b/1]. % tasks", "[].", "% the processors:", "2 % no full stop",
+                      "0.", "[].", "", "(a, b) % one pair" ], Path,
                     read_schedule_in(Path, Problem, 2)),
     Problem == problem([task(a, 1), task(b, 1)], [prec(a, b)]).
 
 test(text_after_full_stop) :-
-    schedule_in(L0),
-    nth1(4, L0, _, Rest),
-    nth1(4, Lines, "2. garbage here (", Rest),
-    in_error(Lines, 4, text_after_full_stop("garbage here (")).
+    replaced(3, "2. garbage here (", Lines),
+    in_error(Lines, 3, text_after_full_stop("garbage here (")).
 
 test(second_pair_on_a_line) :-
-    schedule_in(L0),
-    nth1(7, L0, _, Rest),
-    nth1(7, Lines, "(a, c). (b, d)", Rest),
-    in_error(Lines, 7, text_after_full_stop("(b, d)")).
+    replaced(6, "(a, c). (b, d)", Lines),
+    in_error(Lines, 6, text_after_full_stop("(b, d)")).
 
 test(two_terms_without_full_stop) :-
-    schedule_in(L0),
-    nth1(7, L0, _, Rest),
-    nth1(7, Lines, "(a, c) (b, d)", Rest),
-    in_error(Lines, 7, not_a_term("(a, c) (b, d)")).
-
-test(absurd_processors) :-
-    schedule_in(L0),
-    nth1(4, L0, _, Rest),
-    nth1(4, Lines, "1000000000000000000000000000000.", Rest),
-    P is 10^30,
-    in_error(Lines, 4, expected(processors, P)).
+    replaced(6, "(a, c) (b, d)", Lines),
+    in_error(Lines, 6, not_a_term("(a, c) (b, d)")).
 
 test(nul_byte) :-
-    schedule_in(L0),
-    nth1(2, L0, _, Rest),
-    nth1(2, Lines, "[a, b\x0\, c, d].", Rest),
-    in_error(Lines, 2, not_a_term(_)).
+    replaced(1, "[a/4, b/3\x0\, c/2, d/5, e/3].", Lines),
+    in_error(Lines, 1, not_a_term(_)).
 
-test(cycle) :-
-    with_lines_file([ "[a, b].", "[a, b].", "1.", "0.", "[1-[a, b]].", "(a, b)", "(b, a)" ],
+test(error_text) :-
+    replaced(5, "[3/3].", Lines),
+    with_lines_file(Lines, Path,
+                    catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
+    error_text(E, Text),
+    format(string(Where), "~w:5: ", [Path]),
+    contains(Text, Where),
+    contains(Text, "task a of time 4 is in no class").
+
+%   The chain's order and the pairs lifted to its ends can close a
+%   cycle that no single pair shows.
+test(cycle_through_a_chain) :-
+    with_lines_file([ "[c/2, e/3, x/1].", "[[c/2, e/3]].", "1.", "0.", "[].",
+                      "(e, x)", "(x, c)" ],
               Path, catch(( read_schedule_in(Path, _, _), E = no_error ), E, true)),
-    E = error(domain_error(acyclic_precedence, Cycle), _),
-    memberchk(Cycle, [[a, b, a], [b, a, b]]).
+    E = error(domain_error(acyclic_precedence, Cycle), context(_, File)),
+    File == Path,
+    msort(Cycle, Sorted),
+    memberchk(Sorted, [[c, c, e, x], [c, e, e, x], [c, e, x, x]]).
 
 :- end_tests(read_schedule_in).

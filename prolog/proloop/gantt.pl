@@ -19,8 +19,9 @@
 /** <module> Gantt charts and allocation files
 
 Shows a schedule(Length, LowerBound, Status, Slots) of
-library(proloop/schedule) as a Gantt chart on the terminal (gantt/1) or
-as SVG (gantt_svg/2), and writes and reads the allocation of tasks to
+library(proloop/schedule) as a Gantt chart on the terminal (gantt/1, or
+gantt/2 with style(book) for the chart of the book's scheduling program)
+or as SVG (gantt_svg/2), and writes and reads the allocation of tasks to
 processors as at(Task, Processor) facts, the book's allocate.pro.
 
 An allocation file is also how a user schedules by hand: write at/2
@@ -43,25 +44,50 @@ not on the length of the schedule, so schedules of any length chart.
 %!  gantt(+Schedule) is det.
 %!  gantt(+Schedule, +Options) is det.
 %
-%   Prints Schedule as a Gantt chart on current_output: a header with
-%   length, lower bound and status, one row per processor with the task
-%   names in their time slots, dots for idle time and the idle total at
-%   the end of the row, and a time ruler below.  The chart is scaled to
-%   the terminal width, or to width(Columns) when given, Columns from 1
-%   to 1000 (a chart has at least 10 columns of time).  It has a row
-%   for every processor a task uses, or processors(N) rows when given
-%   (a schedule may leave processors unused), N at most
-%   max_processors/1.  Rows are labelled P1, P2, ... or by the names of
-%   row_names(Names), one per processor (the robots a planner allocated
-%   the tasks to, for instance).  A schedule without tasks prints the
-%   header and a line saying so.
+%   Prints Schedule as a Gantt chart on current_output.  Option
+%   style(Style) chooses the chart: `default` or `book`.
+%
+%   The default chart has a header with length, lower bound and status,
+%   one row per processor with the task names in their time slots, dots
+%   for idle time and the idle total at the end of the row, and a time
+%   ruler below.  It is scaled to the terminal width, or to
+%   width(Columns) when given, Columns from 1 to 1000 (a chart has at
+%   least 10 columns of time).  It has a row for every processor a task
+%   uses, or processors(N) rows when given (a schedule may leave
+%   processors unused), N at most max_processors/1.  Rows are labelled
+%   P1, P2, ... or by the names of row_names(Names), one per processor
+%   (the robots a planner allocated the tasks to, for instance).  A
+%   schedule without tasks prints the header and a line saying so.
+%
+%   style(book) prints the chart of the book's scheduling program
+%   (App. A): each processor's tasks and idle times as text, then under
+%   a `Processors` axis three lines per processor, from processor 1 down
+%   (the names that do not fit into their bars, the bars, a time ruler
+%   with `#` where a bar ends), and the time labels.  Its axis is 68
+%   columns: up to 34 time units a unit takes two columns, up to 67 one.
+%   It honours processors(N) and ignores the other options.  A schedule
+%   on more than 4 processors or of 68 time units or more does not fit
+%   the book's layout; that is not an error of the schedule, so it
+%   prints a warning and the text part only, as the listing does.
 
 gantt(Schedule) :-
     gantt(Schedule, []).
 
 gantt(Schedule, Options) :-
     must_be(list, Options),
+    option(style(Style), Options, default),
+    must_be(atom, Style),
+    (   memberchk(Style, [default, book])
+    ->  true
+    ;   domain_error(gantt_style, Style)
+    ),
     schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options),
+    (   Style == book
+    ->  book_chart(Length, Slots, Processors)
+    ;   default_chart(Length, Lower, Status, Slots, Processors, Options)
+    ).
+
+default_chart(Length, Lower, Status, Slots, Processors, Options) :-
     (   option(width(Width), Options)
     ->  must_be_width(Width)
     ;   terminal_width(Width)
@@ -306,6 +332,174 @@ place_tick(Line, Labels, Scale, Width, T, Free, Next) :-
 
 
                  /*******************************
+                 *        THE BOOK'S CHART      *
+                 *******************************/
+
+%   The listing draws at most 4 processors, and a time axis of 68
+%   columns: two per time unit for schedules up to 34 long, one for
+%   schedules up to 67 long.
+
+book_max_processors(4).
+book_axis(68).
+
+book_chart(Length, Slots, Processors) :-
+    book_max_processors(MaxP),
+    book_axis(Axis),
+    (   Processors > MaxP
+    ->  print_message(warning, proloop_gantt(book_chart(processors(Processors)))),
+        book_listing(Length, Slots, Processors)
+    ;   Length >= Axis
+    ->  print_message(warning, proloop_gantt(book_chart(length(Length)))),
+        book_listing(Length, Slots, Processors)
+    ;   (   2 * Length =< Axis
+        ->  Unit = 2
+        ;   Unit = 1
+        ),
+        book_listing(Length, Slots, Processors),
+        format("~nProcessors~n^~n"),
+        forall(between(1, Processors, P),
+               book_rows(Slots, P, Unit, Axis)),
+        book_labels(Unit, Axis)
+    ).
+
+%   The text part: every processor's tasks and the idle times between
+%   them, in time order.
+
+book_listing(Length, Slots, Processors) :-
+    forall(between(1, Processors, P),
+           ( processor_slots(Slots, P, Mine),
+             include(positive_slot, Mine, Busy),
+             busy_segments(Busy, 0, Segments),
+             findall(S-E-Name,
+                     (   member(seg(Item, S, E), Segments),
+                         item_name(Item, Name)
+                     ;   member(slot(Name, _, S, E), Mine), E =:= S
+                     ),
+                     Keyed0),
+             keysort(Keyed0, Keyed),
+             findall(Text,
+                     ( member(S-E-Name, Keyed),
+                       format(atom(Text), '~w ~w-~w', [Name, S, E]) ),
+                     Texts),
+             (   Texts == []
+             ->  format("Processor ~d: no tasks~n", [P])
+             ;   atomic_list_concat(Texts, ', ', Line),
+                 format("Processor ~d: ~w~n", [P, Line])
+             ) )),
+    format("Schedule length ~w~n", [Length]).
+
+item_name(task(Name), Name).
+item_name(idle, idle).
+
+processor_slots(Slots, P, Mine) :-
+    findall(S-E-Slot, ( member(Slot, Slots), Slot = slot(_, P, S, E) ), Keyed),
+    keysort(Keyed, Sorted),
+    pairs_values(Sorted, Mine).
+
+positive_slot(slot(_, _, S, E)) :-
+    E > S.
+
+%   busy_segments(+Busy, +T, -Segments): the tasks of positive time of
+%   one processor as seg(task(Name), Start, End), with a seg(idle,
+%   Start, End) for every gap before one.
+
+busy_segments([], _, []).
+busy_segments([slot(Name, _, S, E)|Busy], T, Segments) :-
+    (   S > T
+    ->  Segments = [seg(idle, T, S), seg(task(Name), S, E)|More]
+    ;   Segments = [seg(task(Name), S, E)|More]
+    ),
+    busy_segments(Busy, E, More).
+
+%   book_rows(+Slots, +P, +Unit, +Axis): the three lines of processor P.
+%   A bar is `|` and Unit*Time-1 columns of `-` (a task, its name in the
+%   middle when it fits) or of spaces (idle time); a name that does not
+%   fit, and that of a task of no time, goes on the line above at the
+%   start of its bar, at least one column after the name before it.
+
+book_rows(Slots, P, Unit, Axis) :-
+    processor_slots(Slots, P, Mine),
+    include(positive_slot, Mine, Busy),
+    busy_segments(Busy, 0, Segments),
+    findall(Col-Name,
+            ( member(slot(N, _, S, E), Mine),
+              format(codes(Name), "~w", [N]),
+              length(Name, L),
+              L > Unit * (E - S) - 1,
+              Col is max(1, Unit * S) ),
+            Outside),
+    outside_names(Outside, 1, 1, Text),
+    format("|~s~n", [Text]),
+    foldl(bar(Unit), Segments, Bar, [0'|]),
+    format("~s~n", [Bar]),
+    findall(C, ( member(seg(_, _, E), Segments), C is Unit * E ), Ends),
+    numlist(1, Axis, Cols),
+    maplist(ruler_code(Ends), Cols, Ruler),
+    format("|~s> t~n", [Ruler]).
+
+%   outside_names(+ColNames, +Column, +Free, -Codes): Column is where
+%   the line has got to, Free the first column the next name may take.
+
+outside_names([], _, _, []).
+outside_names([Col-Name|More], Column, Free, Codes) :-
+    Start is max(Col, Free),
+    Pad is Start - Column,
+    fill(Pad, 0' , Codes, Codes1),
+    append(Name, Codes2, Codes1),
+    length(Name, L),
+    Column1 is Start + L,
+    Free1 is Column1 + 1,
+    outside_names(More, Column1, Free1, Codes2).
+
+bar(Unit, seg(Item, S, E), [0'||Codes0], Codes) :-
+    Width is Unit * (E - S) - 1,
+    (   Item = task(Name)
+    ->  format(codes(NameCodes), "~w", [Name]),
+        length(NameCodes, L),
+        (   L =< Width
+        ->  Before is (Width - L) // 2,
+            After is Width - L - Before,
+            fill(Before, 0'-, Codes0, Codes1),
+            append(NameCodes, Codes2, Codes1),
+            fill(After, 0'-, Codes2, Codes)
+        ;   fill(Width, 0'-, Codes0, Codes)
+        )
+    ;   fill(Width, 0' , Codes0, Codes)
+    ).
+
+fill(N, Code, Codes0, Codes) :-
+    length(Fill, N),
+    maplist(=(Code), Fill),
+    append(Fill, Codes, Codes0).
+
+ruler_code(Ends, Col, Code) :-
+    (   memberchk(Col, Ends)
+    ->  Code = 0'#
+    ;   Code = 0'-
+    ).
+
+%   A label every 4 columns, right-aligned on its column: 2, 4, ... 34
+%   at two columns a unit, 4, 8, ... 68 at one.
+
+book_labels(Unit, Axis) :-
+    Step is 4 // Unit,
+    Last is Axis // Unit,
+    findall(T, ( between(1, Last, T), T mod Step =:= 0 ), Times),
+    book_label_codes(Times, Unit, 0, Codes),
+    format("~s~n", [Codes]).
+
+book_label_codes([], _, _, []).
+book_label_codes([T|Times], Unit, Column, Codes) :-
+    format(codes(Label), "~d", [T]),
+    length(Label, L),
+    Column1 is Unit * T + 1,
+    Pad is Column1 - Column - L,
+    fill(Pad, 0' , Codes, Codes1),
+    append(Label, Codes2, Codes1),
+    book_label_codes(Times, Unit, Column1, Codes2).
+
+
+                 /*******************************
                  *              SVG             *
                  *******************************/
 
@@ -529,8 +723,7 @@ check_allocation(Problem, Allocation, Schedule) :-
     findall(slot(Name, P, S, E),
             ( member(s(P, S, E, I), Starts), graph_task(Graph, I, Name, _) ),
             Slots0),
-    sort(0, @=<, Slots0, Slots1),
-    sort_slots(Slots1, Slots),
+    sort_slots(Slots0, Slots),
     foldl(slot_end, Slots, 0, Length),
     BoundProcessors is max(1, Processors),
     schedule_lower_bound(Problem, BoundProcessors, Bound),
@@ -602,6 +795,10 @@ finished(Finish, I, End) :-
     arg(I, Finish, End),
     nonvar(End).
 
+%   sort_slots(+Slots0, -Slots): by processor and start, and a stable
+%   sort, so that the tasks of no time that start together stay in the
+%   order their processor runs them.
+
 sort_slots(Slots0, Slots) :-
     map_list_to_pairs(slot_key, Slots0, Keyed),
     keysort(Keyed, Sorted),
@@ -616,6 +813,17 @@ slot_end(slot(_, _, _, E), M0, M) :-
                  /*******************************
                  *           MESSAGES           *
                  *******************************/
+
+:- multifile prolog:message//1.
+
+prolog:message(proloop_gantt(book_chart(processors(P)))) -->
+    { book_max_processors(Max) },
+    [ 'The book\'s Gantt chart has room for ~d processors, not ~d: \c
+       the schedule follows as text only'-[Max, P] ].
+prolog:message(proloop_gantt(book_chart(length(Length)))) -->
+    { book_axis(Axis) },
+    [ 'The book\'s Gantt chart has room for schedules shorter than ~d time \c
+       units, not ~w: the schedule follows as text only'-[Axis, Length] ].
 
 :- multifile prolog:error_message//1.
 

@@ -3,6 +3,7 @@
             schedule_lower_bound/3,     % +Problem, +Processors, -Bound
             read_stg/2,                 % +File, -Problem
             read_schedule_in/3,         % +File, -Problem, -Processors
+            read_schedule_in/4,         % +File, -Problem, -Processors, -Info
             max_processors/1,           % -Max
             motion_time/4,              % +From, +To, -Seconds, +Options
             path_time/3,                % +Joints, -Seconds, +Options
@@ -18,6 +19,7 @@
 :- use_module(library(pairs)).
 :- use_module(library(proloop/task_graph)).
 :- use_module(library(proloop/robot_time)).
+:- reexport(library(proloop/bestfirst), [bestfirst/0]).
 
 /** <module> Scheduling robot tasks on identical processors
 
@@ -76,6 +78,10 @@ one is too short or an interval overflows, which refutes L.
 The last unit of gap is what a search is worst at: refuting it means
 exhausting the tree, while propagation refutes it in a fraction of a
 second (robot.stg on 4 processors).
+
+This module also exports bestfirst/0 of library(proloop/bestfirst), the
+one-goal entry of the book's scheduling program, which schedules a
+`schedule.in` file with `best_first`.
 */
 
 %!  schedule(+Problem, +Processors, -Schedule, +Options) is det.
@@ -86,7 +92,8 @@ second (robot.stg on 4 processors).
 %   Length is proven minimal (LowerBound then equals Length), else
 %   `feasible` with LowerBound the best bound known; Slots lists
 %   slot(Task, Processor, Start, End) for every task, ordered by
-%   processor and start, processors numbered from 1.  Options:
+%   processor and start (tasks of no time that start together with a
+%   predecessor first), processors numbered from 1.  Options:
 %
 %     - algorithm(+Algorithm): `best_first` (default), `exact` or
 %       list(Priority) with Priority `cp_misf` or `hlfet`;
@@ -1258,7 +1265,10 @@ narrow_window(I, D, A, B, Slack, Release, Due, Outcome0, Outcome) :-
                  *******************************/
 
 %   At most P tasks run at any time, so handing the tasks in start order
-%   to the lowest-numbered processor free by then always succeeds.
+%   to the lowest-numbered processor free by then always succeeds.  On a
+%   processor, tasks of no time share their start with others; ordered
+%   by end and then by task number, a topological order, the slots list
+%   a predecessor first, so that the allocation written from them runs.
 
 assign_processors(Graph, P, Starts, Slots) :-
     Graph = graph(_, Names, Times, _, _, _, _, _),
@@ -1272,8 +1282,8 @@ assign_processors(Graph, P, Starts, Slots) :-
     sort(0, @=<, Slots0, Slots1),
     maplist(slot_by_processor, Slots1, Slots).
 
-assign_interval(Names, s(Start, End, I), Free0-[p(Proc, Start, Name, End)|Slots],
-                Free-Slots) :-
+assign_interval(Names, s(Start, End, I),
+                Free0-[p(Proc, Start, End, I, Name)|Slots], Free-Slots) :-
     nth1(Proc, Free0, F),
     F =< Start,
     !,
@@ -1281,4 +1291,4 @@ assign_interval(Names, s(Start, End, I), Free0-[p(Proc, Start, Name, End)|Slots]
     nth1(Proc, Free0, _, Rest),
     nth1(Proc, Free, End, Rest).
 
-slot_by_processor(p(Proc, Start, Name, End), slot(Name, Proc, Start, End)).
+slot_by_processor(p(Proc, Start, End, _, Name), slot(Name, Proc, Start, End)).

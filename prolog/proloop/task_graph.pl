@@ -3,6 +3,8 @@
             graph_task/4,               % +Graph, ?Index, ?Name, ?Time
             read_stg/2,                 % +File, -Problem
             read_schedule_in/3,         % +File, -Problem, -Processors
+            read_schedule_in/4,         % +File, -Problem, -Processors, -Info
+            class_time/3,               % +Classes, +Time, -ClassTime
             max_processors/1,           % -Max
             must_be_processors/1        % @Processors
           ]).
@@ -34,25 +36,35 @@ Two file formats are read:
     takes nothing else: a sign, a radix, a NUL byte or a later
     predecessor means a damaged or foreign file, and reading it as
     numbers would hide that.
-  - read_schedule_in/3 reads the book's `schedule.in` layout, five
-    header lines followed by one precedence pair per line:
+  - read_schedule_in/3 and read_schedule_in/4 read the `schedule.in`
+    file of the book's scheduling program (App. A): five header lines,
+    then one precedence pair per line.
 
     ```
-    [a, b, c, d].            % task list
-    [c, d].                  % dependent tasks (those with a predecessor)
-    2.                       % processors
-    100.                     % time bound (the book's search bound)
-    [10-[a, b], 25-[c, d]].  % task classes: Time-Tasks
-    (a, c)
-    (b, c)
-    (c, d)
+    [a/4, b/3, c/2, d/5, e/3].   % tasks, Name/Time
+    [[c/2, e/3]].                % dependent tasks: chains
+    2.                           % processors
+    100.                         % time bound
+    [3/3, 0/5].                  % classes, Bound/ClassTime
+    (a, c)                       % A ends before B starts
+    (b, d)
     ```
 
-    A task class groups the tasks that share a processing time; every
-    task is in exactly one class.  Every line holds at most one term;
-    its full stop is optional, `%` starts a comment and blank lines are
-    skipped.  Anything after the full stop but a comment is an error,
-    not a second term silently dropped.
+    A chain lists tasks of the task list, with the same times, that run
+    back to back on one processor: the listing schedules it as one task
+    whose time is the sum of theirs and writes its tasks back apart into
+    allocate.pro.  The classes give the times the search plans with: a
+    task (or chain) of time T gets the ClassTime of the first class
+    whose Bound is at least T, where Bound 0 takes every time (see
+    class_time/3); an empty list plans with the times themselves.  The
+    time bound is the longest schedule, in class times, the search may
+    return; 0 sets none.  How bestfirst/0 of library(proloop/bestfirst)
+    uses them is described there.
+
+    Every line holds at most one term: its full stop is optional, `%`
+    starts a comment and blank lines are skipped.  Anything after the
+    full stop but a comment is an error, not a second term silently
+    dropped.
 
 A malformed file raises error(syntax_error(task_graph(Reason)),
 file(File, Line, -1, 0)), which prints as `File:Line: Reason`.
@@ -463,17 +475,35 @@ in_file(Reader, File, Goal) :-
                  *******************************/
 
 %!  read_schedule_in(+File, -Problem, -Processors) is det.
+%!  read_schedule_in(+File, -Problem, -Processors, -Info) is det.
 %
-%   Reads the book's `schedule.in` layout (see the module header) into
-%   problem(Tasks, Precedences) and the number of processors.  The time
-%   bound line is checked to be a non-negative integer and otherwise
-%   ignored: the scheduler finds its own bounds.  A line that is not one
-%   term, text after the full stop of a line, a processor count outside
-%   1..max_processors/1, a task without class, a task in two classes, a
-%   pair naming an unknown task, or a dependent-task list that does not
-%   match the pairs raise a syntax error naming the file and line.
+%   Reads a `schedule.in` file in the book's layout (see the module
+%   header) into problem(Tasks, Precedences), the number of processors
+%   and Info, the list [chains(Chains), time_bound(Bound),
+%   classes(Classes)]: Chains holds the task names of every chain in
+%   order, Bound the time bound and Classes the Bound/ClassTime pairs.
+%   Problem has every task of the file on its own, with the time the
+%   task list gives it, so that an allocation that lists the tasks of a
+%   chain apart checks against it (check_allocation/3).  As the listing
+%   schedules a chain as one task, Precedences hold a pair for each two
+%   neighbours in a chain, and a pair that names a chain member applies
+%   to the whole chain: a predecessor comes before its first task, a
+%   successor after its last; a pair within one chain in chain order
+%   says nothing new and is dropped.  Repeated pairs are kept once.
+%   A line that is not one term, text after the full stop of a line, a
+%   task that is not Name/Time with a non-negative integer time, a task
+%   named twice, a chain member that is not a task or has another time
+%   there, a task in two chains, a processor count outside
+%   1..max_processors/1, a class that is not Bound/ClassTime, a task or
+%   chain no class takes, a pair naming an unknown task, a task before
+%   itself and a pair against the order of a chain raise a syntax error
+%   naming the file and line; a cyclic precedence relation raises
+%   domain_error(acyclic_precedence, Cycle).
 
 read_schedule_in(File, Problem, Processors) :-
+    read_schedule_in(File, Problem, Processors, _).
+
+read_schedule_in(File, Problem, Processors, Info) :-
     must_be(atomic, File),
     absolute_file_name(File, Path, [access(read)]),
     file_lines(Path, utf8, Lines0),
@@ -483,23 +513,18 @@ read_schedule_in(File, Problem, Processors) :-
     ;   last_line_number(Lines0, LastNo),
         file_error(Path, LastNo, missing_header_lines)
     ),
-    header_term(Path, L1, task_list, Names),
-    header_term(Path, L2, dependent_tasks, Dependent),
+    book_tasks(Path, L1, Tasks),
+    book_chains(Path, L2, Tasks, Chains),
     header_term(Path, L3, processors, Processors),
-    header_term(Path, L4, time_bound, _Bound),
-    header_term(Path, L5, task_classes, Classes),
-    L5 = ClassNo-_,
-    class_times(Path, ClassNo, Classes, TimeOf),
-    maplist(named_task(Path, ClassNo, TimeOf), Names, Tasks),
-    list_to_ord_set(Names, NameSet),
-    forall(( member(_-Name, TimeOf), \+ ord_memberchk(Name, NameSet) ),
-           file_error(Path, ClassNo, unknown_task(Name))),
-    maplist(pair_prec(Path, NameSet), PairLines, Precs),
-    L2 = DepNo-_,
-    check_dependent(Path, DepNo, NameSet, Dependent, Precs),
+    header_term(Path, L4, time_bound, Bound),
+    book_classes(Path, L5, Tasks, Chains, Classes),
+    foldl(pair_prec(Path, Tasks, Chains), PairLines, Precs0, ChainPrecs),
+    foldl(chain_precs, Chains, ChainPrecs, []),
+    list_to_set(Precs0, Precs),
     Problem0 = problem(Tasks, Precs),
-    in_file(read_schedule_in/3, Path, problem_graph(Problem0, _)),
-    Problem = Problem0.
+    in_file(read_schedule_in/4, Path, problem_graph(Problem0, _)),
+    Problem = Problem0,
+    Info = [chains(Chains), time_bound(Bound), classes(Classes)].
 
 %   content_line(+File, +No-Text, -No-Term) is semidet: fails for a line
 %   of layout and comments only.
@@ -579,58 +604,169 @@ header_term(File, No-Value, What, Value) :-
     ;   file_error(File, No, expected(What, Value))
     ).
 
-header_ok(task_list, L) :- is_list(L).
-header_ok(dependent_tasks, L) :- is_list(L).
 header_ok(processors, P) :-
     integer(P),
     max_processors(Max),
     between(1, Max, P).
-header_ok(time_bound, B) :- integer(B), B >= 0.
-header_ok(task_classes, L) :- is_list(L).
+header_ok(time_bound, B) :-
+    integer(B),
+    B >= 0.
+header_ok(task_list, L) :-
+    is_list(L).
+header_ok(dependent_tasks, L) :-
+    is_list(L).
+header_ok(task_classes, L) :-
+    is_list(L).
 
-class_times(File, No, Classes, TimeOf) :-
-    foldl(class_members(File, No), Classes, [], Pairs),
-    msort(Pairs, Sorted),
-    (   append(_, [Name-_, Name-_|_], Sorted)
-    ->  file_error(File, No, task_in_two_classes(Name))
+%   The task list: Name/Time entries, each name once.
+
+book_tasks(File, No-List, Tasks) :-
+    header_term(File, No-List, task_list, List),
+    maplist(book_task(File, No), List, Tasks),
+    findall(Name, member(task(Name, _), Tasks), Names),
+    msort(Names, Sorted),
+    (   append(_, [Name, Name|_], Sorted)
+    ->  file_error(File, No, duplicate_task(Name))
     ;   true
-    ),
-    transpose_pairs(Sorted, TimeOf0),
-    sort(TimeOf0, TimeOf).
-
-class_members(File, No, Class, Pairs0, Pairs) :-
-    (   Class = Time-Members, integer(Time), Time >= 0, is_list(Members)
-    ->  findall(M-Time, member(M, Members), New),
-        append(Pairs0, New, Pairs)
-    ;   file_error(File, No, task_class(Class))
     ).
 
-named_task(File, No, TimeOf, Name, task(Name, Time)) :-
-    (   memberchk(Time-Name, TimeOf)
+book_task(File, No, Entry, task(Name, Time)) :-
+    (   timed_name(Entry, Name, Time)
     ->  true
-    ;   file_error(File, No, no_class(Name))
+    ;   file_error(File, No, expected(task, Entry))
     ).
 
-pair_prec(File, Names, No-Term, prec(A, B)) :-
+timed_name(Name/Time, Name, Time) :-
+    integer(Time),
+    Time >= 0.
+
+%   The dependent tasks: chains of tasks from the task list, each with
+%   the time the task list gives it, no task in two chains.  Chains are
+%   returned as lists of names.
+
+book_chains(File, No-List, Tasks, Chains) :-
+    header_term(File, No-List, dependent_tasks, List),
+    maplist(book_chain(File, No, Tasks), List, Chains),
+    append(Chains, Members),
+    msort(Members, Sorted),
+    (   append(_, [Name, Name|_], Sorted)
+    ->  file_error(File, No, task_in_two_chains(Name))
+    ;   true
+    ).
+
+book_chain(File, No, Tasks, Chain, Names) :-
+    (   is_list(Chain), Chain \== []
+    ->  maplist(chain_member(File, No, Tasks), Chain, Names)
+    ;   file_error(File, No, expected(chain, Chain))
+    ).
+
+chain_member(File, No, Tasks, Entry, Name) :-
+    (   timed_name(Entry, Name, Time)
+    ->  true
+    ;   file_error(File, No, expected(task, Entry))
+    ),
+    (   memberchk(task(Name, TaskTime), Tasks)
+    ->  true
+    ;   file_error(File, No, unknown_task(Name))
+    ),
+    (   Time =:= TaskTime
+    ->  true
+    ;   file_error(File, No, chain_time(Name, Time, TaskTime))
+    ).
+
+%   The classes, checked against what the search will classify: every
+%   task outside the chains and every chain with the sum of its times.
+
+book_classes(File, No-List, Tasks, Chains, List) :-
+    header_term(File, No-List, task_classes, List),
+    forall(member(Class, List),
+           (   Class = Bound/ClassTime, integer(Bound), Bound >= 0,
+               integer(ClassTime), ClassTime >= 0
+           ->  true
+           ;   file_error(File, No, task_class(Class))
+           )),
+    append(Chains, Chained),
+    forall(( member(task(Name, Time), Tasks), \+ memberchk(Name, Chained) ),
+           classified(File, No, List, task(Name), Time)),
+    forall(member(Chain, Chains),
+           ( chain_time(Tasks, Chain, Time),
+             classified(File, No, List, chain(Chain), Time) )).
+
+classified(File, No, Classes, Unit, Time) :-
+    (   class_time(Classes, Time, _)
+    ->  true
+    ;   file_error(File, No, no_class(Unit, Time))
+    ).
+
+chain_time(Tasks, Chain, Time) :-
+    foldl(add_task_time(Tasks), Chain, 0, Time).
+
+add_task_time(Tasks, Name, T0, T) :-
+    memberchk(task(Name, D), Tasks),
+    T is T0 + D.
+
+%!  class_time(+Classes, +Time, -ClassTime) is semidet.
+%
+%   ClassTime is the time the classes of a `schedule.in` file give a
+%   task (or chain) of Time: the ClassTime of the first Bound/ClassTime
+%   in Classes whose Bound is 0 or at least Time, as the listing
+%   classifies.  An empty Classes leaves Time as it is; fails when no
+%   class takes Time.
+
+class_time(Classes, Time, ClassTime) :-
+    must_be(list, Classes),
+    must_be(nonneg, Time),
+    (   Classes == []
+    ->  ClassTime = Time
+    ;   first_class(Classes, Time, ClassTime)
+    ).
+
+first_class([Bound/ClassTime0|Classes], Time, ClassTime) :-
+    (   ( Bound =:= 0 ; Time =< Bound )
+    ->  ClassTime = ClassTime0
+    ;   first_class(Classes, Time, ClassTime)
+    ).
+
+%   pair_prec(+File, +Tasks, +Chains, +No-Term)// is one precedence
+%   pair, lifted to the ends of the chains it names, or nothing for a
+%   pair inside one chain in chain order.
+
+pair_prec(File, Tasks, Chains, No-Term, Precs0, Precs) :-
     (   Term = (A, B)
     ->  true
     ;   file_error(File, No, expected(pair, Term))
     ),
-    (   member(X, [A, B]), \+ ord_memberchk(X, Names)
+    (   member(X, [A, B]), \+ memberchk(task(X, _), Tasks)
     ->  file_error(File, No, unknown_task(X))
+    ;   A == B
+    ->  file_error(File, No, self_precedence(A))
     ;   true
+    ),
+    (   member(Chain, Chains), memberchk(A, Chain), memberchk(B, Chain)
+    ->  once(nth1(IA, Chain, A)),
+        once(nth1(IB, Chain, B)),
+        (   IA < IB
+        ->  Precs0 = Precs
+        ;   file_error(File, No, against_chain(A, B, Chain))
+        )
+    ;   chain_end(Chains, last, A, From),
+        chain_end(Chains, first, B, To),
+        Precs0 = [prec(From, To)|Precs]
     ).
 
-check_dependent(File, No, Names, Dependent, Precs) :-
-    findall(B, member(prec(_, B), Precs), Bs),
-    sort(Bs, Expected),
-    sort(Dependent, Given),
-    (   member(X, Given), \+ ord_memberchk(X, Names)
-    ->  file_error(File, No, unknown_task(X))
-    ;   Given == Expected
-    ->  true
-    ;   file_error(File, No, dependent_tasks(Given, Expected))
+chain_end(Chains, End, Name, Task) :-
+    (   member(Chain, Chains), memberchk(Name, Chain)
+    ->  (   End == first
+        ->  Chain = [Task|_]
+        ;   last(Chain, Task)
+        )
+    ;   Task = Name
     ).
+
+chain_precs([_], Precs, Precs) :-
+    !.
+chain_precs([A, B|Chain], [prec(A, B)|Precs0], Precs) :-
+    chain_precs([B|Chain], Precs0, Precs).
 
 
                  /*******************************
@@ -704,8 +840,8 @@ task_graph_reason(dummy_time(Id, Time)) -->
 task_graph_reason(not_an_integer(Field)) -->
     [ 'not an integer (decimal digits only): ~q'-[Field] ].
 task_graph_reason(missing_header_lines) -->
-    [ 'expected five header lines: task list, dependent tasks, processors, \c
-       time bound, task classes' ].
+    [ 'expected five header lines: tasks, dependent tasks (chains), processors, \c
+       time bound, classes' ].
 task_graph_reason(not_a_term(Text)) -->
     [ 'not a Prolog term: ~q'-[Text] ].
 task_graph_reason(text_after_full_stop(Rest)) -->
@@ -717,15 +853,37 @@ task_graph_reason(expected(processors, Value)) -->
     { max_processors(Max) },
     [ 'expected the number of processors, 1 to ~d, found ~q'-[Max, Value] ].
 task_graph_reason(expected(What, Value)) -->
-    [ 'expected ~w, found ~q'-[What, Value] ].
+    { expected_text(What, Text) },
+    [ 'expected ~w, found ~q'-[Text, Value] ].
+task_graph_reason(duplicate_task(Name)) -->
+    [ 'task ~q is in the task list twice'-[Name] ].
+task_graph_reason(chain_time(Name, Time, TaskTime)) -->
+    [ 'task ~q has time ~d in its chain but ~d in the task list'-
+      [Name, Time, TaskTime] ].
+task_graph_reason(task_in_two_chains(Name)) -->
+    [ 'task ~q is in more than one chain, or twice in one'-[Name] ].
 task_graph_reason(task_class(Class)) -->
-    [ 'a task class is Time-[Task, ...], found ~q'-[Class] ].
-task_graph_reason(task_in_two_classes(Name)) -->
-    [ 'task ~q is in two task classes'-[Name] ].
-task_graph_reason(no_class(Name)) -->
-    [ 'task ~q is in no task class'-[Name] ].
+    [ 'a class is Bound/ClassTime with non-negative integers, found ~q'-[Class] ].
+task_graph_reason(no_class(Unit, Time)) -->
+    { unit_text(Unit, Text) },
+    [ '~w of time ~d is in no class (a class 0/ClassTime takes every time)'-
+      [Text, Time] ].
 task_graph_reason(unknown_task(Name)) -->
     [ 'unknown task ~q'-[Name] ].
-task_graph_reason(dependent_tasks(Given, Expected)) -->
-    [ 'dependent tasks ~q do not match the precedence pairs, which give ~q'-
-      [Given, Expected] ].
+task_graph_reason(self_precedence(Name)) -->
+    [ 'task ~q cannot come before itself'-[Name] ].
+task_graph_reason(against_chain(A, B, Chain)) -->
+    [ 'the pair (~q, ~q) runs against the order of the chain ~q'-[A, B, Chain] ].
+
+expected_text(task_list, 'the task list [Name/Time, ...]').
+expected_text(task, 'a task Name/Time with a non-negative integer time').
+expected_text(dependent_tasks, 'the dependent tasks, a list of chains [[Name/Time, ...], ...]').
+expected_text(chain, 'a chain, a non-empty list [Name/Time, ...]').
+expected_text(time_bound, 'the time bound, a non-negative integer').
+expected_text(task_classes, 'the classes [Bound/ClassTime, ...]').
+expected_text(pair, 'a precedence pair (A, B)').
+
+unit_text(task(Name), Text) :-
+    format(atom(Text), 'task ~q', [Name]).
+unit_text(chain(Names), Text) :-
+    format(atom(Text), 'the chain ~q', [Names]).
