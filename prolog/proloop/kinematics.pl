@@ -343,10 +343,18 @@ numeric_compound(Term, Name, Domain) :-
 %   neither NaN nor infinite, as the native transformation demands.
 
 must_be_finite_float(Value) :-
-    must_be(number, Value),
-    (   catch(Float is float(Value), error(evaluation_error(_), _), fail),
-        Float =:= Float,
-        abs(Float) =< 1.7976931348623157e308
+    (   float(Value)
+    ->  (   abs(Value) =< 1.7976931348623157e308    % false for NaN too
+        ->  true
+        ;   domain_error(finite_float, Value)
+        )
+    ;   integer(Value),
+        abs(Value) < 1 << 1023
     ->  true
-    ;   domain_error(finite_float, Value)
+    ;   must_be(number, Value),
+        (   catch(Float is float(Value), error(evaluation_error(_), _), fail),
+            abs(Float) =< 1.7976931348623157e308
+        ->  true
+        ;   domain_error(finite_float, Value)
+        )
     ).
