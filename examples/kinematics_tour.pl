@@ -1,7 +1,7 @@
 /*  A tour of the RV-M1 kinematics.
 
-    swipl examples/kinematics_tour.pl            (pack installed)
-    make demo                                    (from a checkout)
+    swipl examples/kinematics_tour.pl                      (pack installed)
+    swipl -p library=prolog examples/kinematics_tour.pl    (from a checkout)
 
     Prints the forward transformation of a few joint vectors, the
     backward transformation of their poses, what happens to a pose out of

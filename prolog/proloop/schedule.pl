@@ -84,6 +84,28 @@ one-goal entry of the book's scheduling program, which schedules a
 `schedule.in` file with `best_first`.
 */
 
+%!  read_stg(+File, -Problem) is det.
+%!  read_schedule_in(+File, -Problem, -Processors) is det.
+%!  read_schedule_in(+File, -Problem, -Processors, -Info) is det.
+%!  max_processors(-Max) is det.
+%
+%   The readers of the Standard Task Graph Set format and of the book's
+%   `schedule.in`, and the largest processor count; exported here from
+%   library(proloop/task_graph), where they are documented.
+
+%!  motion_time(+From, +To, -Seconds, +Options) is det.
+%!  path_time(+Joints, -Seconds, +Options) is det.
+%!  robot_task(+Name, +Joints, -Task, +Options) is det.
+%
+%   Task times of the RV-M1 from its joint motions; exported here from
+%   library(proloop/robot_time), where they are documented.
+
+%!  bestfirst is det.
+%
+%   The book's scheduling program: schedules `schedule.in` and writes
+%   `allocate.pro`; exported here from library(proloop/bestfirst), where
+%   it is documented.
+
 %!  schedule(+Problem, +Processors, -Schedule, +Options) is det.
 %
 %   Schedules Problem on Processors identical processors, at most
