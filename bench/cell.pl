@@ -18,7 +18,7 @@
 :- use_module(library(proloop/cell)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
-:- use_module(library(filesex)).
+:- use_module(lib/bench_report).
 
 :- initialization(main, main).
 
@@ -35,24 +35,9 @@ main :-
             Steps),
     round_trip_costs(Trips),
     pick_and_place(Loop),
-    with_output_to(string(Report), report(Steps, Trips, Loop)),
-    write(Report),
-    make_directory_path('out/bench'),
-    write_file('out/bench/cell.txt', Report),
-    svg_chart('out/bench/cell.svg', Steps, Trips),
+    print_report('out/bench/cell.txt', report(Steps, Trips, Loop)),
+    chart('out/bench/cell.svg', Steps, Trips),
     format("~nWrote out/bench/cell.txt and out/bench/cell.svg~n").
-
-best_of(Goal, Seconds) :-
-    repetitions(N),
-    findall(S, ( between(1, N, _), wall_time(Goal, S) ), Times),
-    min_list(Times, Seconds).
-
-wall_time(Goal, Seconds) :-
-    garbage_collect,
-    get_time(T0),
-    \+ \+ call(Goal),
-    get_time(T1),
-    Seconds is T1 - T0.
 
 
 		 /*******************************
@@ -105,7 +90,7 @@ turns(Cell, Seconds, Wall) :-
     thread_self(Me),
     maplist(start_turn(Cell, Me), Arms, Threads),
     forall(member(_, Arms), thread_get_message(ready)),
-    wall_time(cell_wait(Cell, Seconds), Wall),
+    best_time(cell_wait(Cell, Seconds), 1, Wall),
     cell_close(Cell),
     maplist(thread_join, Threads).
 
@@ -141,7 +126,8 @@ round_trip_costs([ trip('plain predicate call', Plain),
 plain_call(_).
 
 per_call(N, Goal, Microseconds) :-
-    best_of(forall(between(1, N, _), Goal), Wall),
+    repetitions(Runs),
+    best_time(forall(between(1, N, _), Goal), Runs, Wall),
     Microseconds is Wall / N * 1.0e6,
     format(user_error, "  round trip: ~q: ~2f us~n", [Goal, Microseconds]).
 
@@ -170,7 +156,7 @@ pick_and_place(loop(Simulated, Wall, Commands, Grips, Collisions)) :-
     pick_and_place_cycles(Cycles),
     setup_call_cleanup(
         cell_open(Description, Cell, []),
-        ( wall_time(run_shuttles(Cell, Cycles), Wall),
+        ( best_time(run_shuttles(Cell, Cycles), 1, Wall),
           cell_time(Cell, Simulated),
           cell_events(Cell, Events) ),
         cell_close(Cell)),
@@ -256,37 +242,13 @@ report(Steps, Trips, loop(Simulated, Wall, Commands, Grips, Collisions)) :-
     ),
     format("target: >= 100x real time: ~0fx (~w)~n", [Speed, Verdict]).
 
-write_file(File, Text) :-
-    setup_call_cleanup(open(File, write, Out),
-                       write(Out, Text),
-                       close(Out)).
-
-%   Bars of the step cost per case, then the round trips.
-svg_chart(File, Steps, Trips) :-
-    maplist([step(A, P, Us), bar(Label, Us, '#2b7bb9')]>>format(atom(Label), "step, ~d arms, ~d workpieces", [A, P]),
+%   Bars of the step cost per case, then the round trips, on a linear
+%   axis, which shows what a call costs against a step.
+chart(File, Steps, Trips) :-
+    maplist([step(A, P, Us), bar(Label, Us, us, '#2b7bb9')]>>
+                format(atom(Label), "step, ~d arms, ~d workpieces", [A, P]),
             Steps, StepBars),
-    maplist([trip(L, Us), bar(L, Us, '#c0504d')]>>true, Trips, TripBars),
+    maplist([trip(L, Us), bar(L, Us, us, '#c0504d')]>>true, Trips, TripBars),
     append(StepBars, TripBars, Bars),
-    length(Bars, N),
-    Height is 60 + N*30,
-    maplist([bar(_, V, _), V]>>true, Bars, Values),
-    max_list(Values, Max),
-    setup_call_cleanup(
-        open(File, write, Out),
-        ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="780" height="~d" font-family="sans-serif" font-size="13">~n', [Height]),
-          format(Out, '<rect width="100%" height="100%" fill="white"/>~n', []),
-          format(Out, '<text x="10" y="22" font-size="15" font-weight="bold">Cell: wall-clock microseconds per simulation step and per call</text>~n', []),
-          foldl(svg_bar(Out, Max), Bars, 0, _),
-          format(Out, '</svg>~n', [])
-        ),
-        close(Out)).
-
-svg_bar(Out, Max, bar(Label, Us, Colour), I, I1) :-
-    I1 is I + 1,
-    Y is 40 + I*30,
-    Width is max(2, 360 * Us / Max),
-    TextY is Y + 15,
-    format(Out, '<text x="10" y="~d">~w</text>~n', [TextY, Label]),
-    format(Out, '<rect x="300" y="~d" width="~1f" height="22" fill="~w"/>~n', [Y, Width, Colour]),
-    LabelX is 306 + Width,
-    format(Out, '<text x="~1f" y="~d">~2f us</text>~n', [LabelX, TextY, Us]).
+    svg_bar_chart(File, 'Cell: wall-clock microseconds per simulation step and per call',
+                  Bars, linear).

@@ -37,9 +37,7 @@ main :-
                    forall(member(P, Poses), rvm1_backward_all_pl(P, _)))
             ],
     maplist(measure(Count), Cases, Results),
-    with_output_to(string(Report), report(Results)),
-    write(Report),
-    write_text_file('out/bench/kinematics.txt', Report),
+    print_report('out/bench/kinematics.txt', report(Results)),
     maplist(chart_bar, Results, Bars),
     svg_bar_chart('out/bench/kinematics.svg',
                   'RV-M1 transformation cost, ns per pose', Bars),

@@ -13,10 +13,10 @@
 */
 
 :- use_module(library(proloop)).
+:- use_module(library(proloop/svg)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
-:- use_module(library(filesex)).
-:- use_module(library(readutil)).
+:- use_module(lib/bench_report).
 
 :- initialization(main, main).
 
@@ -52,12 +52,7 @@ main :-
                      ], Basics),
     maplist(measure, DepthCases, DepthResults),
     maplist(measure, WidthCases, WidthResults),
-    with_output_to(string(Report), report(Basics, DepthResults, WidthResults)),
-    write(Report),
-    make_directory_path('out/bench'),
-    setup_call_cleanup(open('out/bench/messages.txt', write, Out),
-                       write(Out, Report),
-                       close(Out)),
+    print_report('out/bench/messages.txt', report(Basics, DepthResults, WidthResults)),
     svg_chart('out/bench/messages.svg', Basics, DepthResults, WidthResults),
     format("~nWrote out/bench/messages.txt and out/bench/messages.svg~n").
 
@@ -199,16 +194,15 @@ svg_chart(File, Basics, DepthResults, WidthResults) :-
                 ), All),
     max_list([Plain|All], Max0),
     Max is Max0 * 1.25,
-    setup_call_cleanup(
-        open(File, write, Out),
-        ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="760" height="340" font-family="sans-serif" font-size="12">~n', []),
-          format(Out, '<rect width="760" height="340" fill="white"/>~n', []),
-          format(Out, '<text x="380" y="20" text-anchor="middle" font-size="14">PROLoop SEQ send: ns per send against class depth and class width</text>~n', []),
-          panel(Out, 40, 'class depth', DepthResults, Plain, Max),
-          panel(Out, 410, 'class width', WidthResults, Plain, Max),
-          format(Out, '</svg>~n', [])
-        ),
-        close(Out)).
+    svg_file(File, [width=760, height=340, 'font-family'='sans-serif', 'font-size'=12],
+             chart(DepthResults, WidthResults, Plain, Max)).
+
+chart(DepthResults, WidthResults, Plain, Max, Out) :-
+    svg_element(Out, rect, [width=760, height=340, fill=white]),
+    svg_element(Out, text, [x=380, y=20, 'text-anchor'=middle, 'font-size'=14],
+                ['PROLoop SEQ send: ns per send against class depth and class width']),
+    panel(Out, 40, 'class depth', DepthResults, Plain, Max),
+    panel(Out, 410, 'class width', WidthResults, Plain, Max).
 
 % One panel: x is the position of the figure in the series (depths and
 % widths grow geometrically), y is ns per send from 0 to Max; the dashed
@@ -218,19 +212,22 @@ panel(Out, Left, Title, Results, Plain, Max) :-
     Bottom is Top + Height,
     Right is Left + Width,
     length(Results, Count),
-    format(Out, '<text x="~d" y="~d" text-anchor="middle">~w</text>~n',
-           [Left + Width // 2, Bottom + 40, Title]),
-    format(Out, '<line x1="~d" y1="~d" x2="~d" y2="~d" stroke="black"/>~n',
-           [Left, Bottom, Right, Bottom]),
-    format(Out, '<line x1="~d" y1="~d" x2="~d" y2="~d" stroke="black"/>~n',
-           [Left, Top, Left, Bottom]),
+    TitleX is Left + Width // 2,
+    TitleY is Bottom + 40,
+    svg_element(Out, text, [x=TitleX, y=TitleY, 'text-anchor'=middle], [Title]),
+    svg_element(Out, line, [x1=Left, y1=Bottom, x2=Right, y2=Bottom, stroke=black]),
+    svg_element(Out, line, [x1=Left, y1=Top, x2=Left, y2=Bottom, stroke=black]),
+    TickX is Left - 4,
     forall(member(Tick, [0, 0.25, 0.5, 0.75, 1.0]),
-           ( Y is Bottom - Tick * Height,
+           ( TickY is Bottom - Tick * Height + 3,
              V is Tick * Max,
-             format(Out, '<text x="~d" y="~1f" text-anchor="end" font-size="10">~0f</text>~n',
-                    [Left - 4, Y + 3, V])
+             format(atom(Figure), '~0f', [V]),
+             svg_element(Out, text, [x=TickX, y=TickY, 'text-anchor'=end, 'font-size'=10],
+                         [Figure])
            )),
-    format(Out, '<text x="~d" y="~d" font-size="10">ns</text>~n', [Left - 30, Top - 8]),
+    UnitX is Left - 30,
+    UnitY is Top - 8,
+    svg_element(Out, text, [x=UnitX, y=UnitY, 'font-size'=10], [ns]),
     guide(Out, Left, Right, Bottom, Height, Max, Plain, '6,4', 'plain call'),
     Twice is 2 * Plain,
     guide(Out, Left, Right, Bottom, Height, Max, Twice, '2,3', '2 x plain call'),
@@ -243,17 +240,16 @@ panel(Out, Left, Title, Results, Plain, Max) :-
             Points),
     findall(S, ( member(X-Y-_, Points), format(atom(S), '~1f,~1f', [X, Y]) ), Coords),
     atomic_list_concat(Coords, ' ', Polyline),
-    format(Out, '<polyline points="~w" fill="none" stroke="#1f77b4" stroke-width="2"/>~n',
-           [Polyline]),
+    svg_element(Out, polyline, [points=Polyline, fill=none, stroke='#1f77b4', 'stroke-width'=2]),
+    LabelY is Bottom + 14,
     forall(member(X-Y-Label, Points),
-           ( format(Out, '<circle cx="~1f" cy="~1f" r="3" fill="#1f77b4"/>~n', [X, Y]),
-             format(Out, '<text x="~1f" y="~d" text-anchor="middle" font-size="10">~w</text>~n',
-                    [X, Bottom + 14, Label])
+           ( svg_element(Out, circle, [cx=X, cy=Y, r=3, fill='#1f77b4']),
+             svg_element(Out, text, [x=X, y=LabelY, 'text-anchor'=middle, 'font-size'=10], [Label])
            )).
 
 guide(Out, Left, Right, Bottom, Height, Max, Value, Dash, Label) :-
     Y is Bottom - Value / Max * Height,
-    format(Out, '<line x1="~d" y1="~1f" x2="~d" y2="~1f" stroke="gray" stroke-dasharray="~w"/>~n',
-           [Left, Y, Right, Y, Dash]),
-    format(Out, '<text x="~d" y="~1f" text-anchor="end" font-size="10" fill="gray">~w</text>~n',
-           [Right, Y - 3, Label]).
+    svg_element(Out, line, [x1=Left, y1=Y, x2=Right, y2=Y, stroke=gray, 'stroke-dasharray'=Dash]),
+    LabelY is Y - 3,
+    svg_element(Out, text, [x=Right, y=LabelY, 'text-anchor'=end, 'font-size'=10, fill=gray],
+                [Label]).

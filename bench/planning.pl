@@ -27,7 +27,6 @@
 :- use_module(library(proloop/cell)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
-:- use_module(library(filesex)).
 :- use_module(library(aggregate)).
 :- use_module(lib/bench_report).
 
@@ -51,10 +50,7 @@ main :-
     set_prolog_flag(proloop_timeout, 60),
     format(user_error, "planning benchmark~n", []),
     findall(Row, ( job(Job, _, _), member(Count, [1, 2]), measure(Job, Count, Row) ), Rows),
-    with_output_to(string(Report), report(Rows)),
-    write(Report),
-    make_directory_path('out/bench'),
-    write_text_file('out/bench/planning.txt', Report),
+    print_report('out/bench/planning.txt', report(Rows)),
     chart(Rows),
     format("~nWrote out/bench/planning.txt and out/bench/planning.svg~n").
 

@@ -22,6 +22,8 @@
 :- use_module(library(main)).
 :- use_module(library(option)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/svg)).
+:- use_module(lib/bench_report).
 
 :- initialization(main, main).
 
@@ -52,14 +54,10 @@ main(Argv) :-
               member(Algorithm-Limit, Algorithms),
               run_group(Group, Instances, Algorithm, Limit, Row) ),
             Rows),
-    with_output_to(string(Table), print_table(Mode, BFLimit, ExLimit, Rows)),
-    format("~n~s", [Table]),
     absolute_file_name(proloop_root('out/bench'), OutDir),
-    make_directory_path(OutDir),
     directory_file_path(OutDir, 'schedule.txt', TextFile),
-    setup_call_cleanup(open(TextFile, write, Out),
-                       format(Out, "~s", [Table]),
-                       close(Out)),
+    nl,
+    print_report(TextFile, print_table(Mode, BFLimit, ExLimit, Rows)),
     directory_file_path(OutDir, 'schedule.svg', SvgFile),
     write_plot(SvgFile, Mode, Rows),
     format("Wrote ~w and ~w~n", [TextFile, SvgFile]).
@@ -223,39 +221,33 @@ write_plot(File, Mode, Rows) :-
     Algorithms = [list(cp_misf), list(hlfet), best_first, exact],
     Colours = ['#9ecae1', '#4292c6', '#fd8d3c', '#31a354'],
     Ps = [2, 4, 8, 16],
-    setup_call_cleanup(
-        open(File, write, Out),
-        ( format(Out, '<?xml version="1.0" encoding="UTF-8"?>~n', []),
-          format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="900" height="380" \c
-                       font-family="sans-serif" font-size="12">~n', []),
-          format(Out, '<text x="20" y="22" font-size="15">Scheduler on the 50-task STG \c
-                       graphs (~w mode)</text>~n', [Mode]),
-          plot_panel(Out, 40, 'at the known optimum (%)', hits, Rows, Algorithms,
-                     Colours, Ps),
-          plot_panel(Out, 470, 'proven optimal (%)', proven, Rows, Algorithms,
-                     Colours, Ps),
-          forall(nth1(I, Algorithms, A),
-                 ( nth1(I, Colours, C),
-                   X is 40 + (I - 1) * 200,
-                   TX is X + 18,
-                   format(Out, '<rect x="~w" y="350" width="14" height="14" fill="~w"/>\c
-                                <text x="~w" y="362">~w</text>~n', [X, C, TX, A]) )),
-          format(Out, '</svg>~n', []) ),
-        close(Out)).
+    svg_file(File, [width=900, height=380, 'font-family'='sans-serif', 'font-size'=12],
+             plot(Mode, Rows, Algorithms, Colours, Ps)).
+
+plot(Mode, Rows, Algorithms, Colours, Ps, Out) :-
+    format(atom(Title), 'Scheduler on the 50-task STG graphs (~w mode)', [Mode]),
+    svg_element(Out, text, [x=20, y=22, 'font-size'=15], [Title]),
+    plot_panel(Out, 40, 'at the known optimum (%)', hits, Rows, Algorithms, Colours, Ps),
+    plot_panel(Out, 470, 'proven optimal (%)', proven, Rows, Algorithms, Colours, Ps),
+    forall(nth1(I, Algorithms, A),
+           ( nth1(I, Colours, C),
+             X is 40 + (I - 1) * 200,
+             TX is X + 18,
+             format(atom(Name), '~w', [A]),
+             svg_element(Out, rect, [x=X, y=350, width=14, height=14, fill=C]),
+             svg_element(Out, text, [x=TX, y=362], [Name]) )).
 
 plot_panel(Out, X0, Title, What, Rows, Algorithms, Colours, Ps) :-
     Top = 50, Height = 250, Width = 390,
     Bottom is Top + Height,
     Right is X0 + Width,
-    format(Out, '<text x="~w" y="~w">~w</text>~n', [X0, 36, Title]),
+    svg_element(Out, text, [x=X0, y=36], [Title]),
     forall(member(Pct, [0, 25, 50, 75, 100]),
            ( Y is Bottom - Height * Pct / 100,
              LX is X0 - 4, LY is Y + 4,
-             format(Out, '<line x1="~w" y1="~w" x2="~w" y2="~w" stroke="#ddd"/>\c
-                          <text x="~w" y="~w" text-anchor="end">~w</text>~n',
-                    [X0, Y, Right, Y, LX, LY, Pct]) )),
-    format(Out, '<line x1="~w" y1="~w" x2="~w" y2="~w" stroke="#000"/>~n',
-           [X0, Bottom, Right, Bottom]),
+             svg_element(Out, line, [x1=X0, y1=Y, x2=Right, y2=Y, stroke='#ddd']),
+             svg_element(Out, text, [x=LX, y=LY, 'text-anchor'=end], [Pct]) )),
+    svg_element(Out, line, [x1=X0, y1=Bottom, x2=Right, y2=Bottom, stroke='#000']),
     length(Ps, NP),
     GroupW is Width / NP,
     length(Algorithms, NA),
@@ -264,17 +256,17 @@ plot_panel(Out, X0, Title, What, Rows, Algorithms, Colours, Ps) :-
            ( GX is X0 + (G - 1) * GroupW + 8,
              LX is GX + (GroupW - 16) / 2,
              LY is Bottom + 16,
-             format(Out, '<text x="~w" y="~w" text-anchor="middle">P=~w</text>~n',
-                    [LX, LY, P]),
+             format(atom(Label), 'P=~w', [P]),
+             svg_element(Out, text, [x=LX, y=LY, 'text-anchor'=middle], [Label]),
              forall(nth1(I, Algorithms, A),
                     ( nth1(I, Colours, C),
                       share(What, Rows, P, A, Share),
                       BX is GX + (I - 1) * BarW,
                       BH is Height * Share / 100,
                       BY is Bottom - BH,
-                      format(Out, '<rect x="~3f" y="~3f" width="~3f" height="~3f" \c
-                                   fill="~w"><title>~w P=~w: ~1f%</title></rect>~n',
-                             [BX, BY, BarW, BH, C, A, P, Share]) )) )).
+                      format(atom(Tip), '~w P=~w: ~1f%', [A, P, Share]),
+                      svg_element(Out, rect, [x=BX, y=BY, width=BarW, height=BH, fill=C],
+                                  [element(title, [], [Tip])]) )) )).
 
 share(What, Rows, P, A, Share) :-
     (   memberchk(row('50', P, A, N, NK, Hits, Proven, _, _, _, _, _, _, _, _), Rows)

@@ -1,52 +1,20 @@
 /*  PROLoop: concurrent, object-oriented robot programming in Prolog.
 */
 
-:- module(proloop,
-          [ (::)/2,                     % +Receiver, +Messages
-            (:&)/2,                     % +Receiver, +Messages
-            par_i/3,                    % +Receiver, +Messages, +Timeout
-            (:<<:)/2,                   % +Receiver, +Messages
-            (:<<)/2,                    % +Receiver, +Messages
-            (<<)/2,                     % +Receiver, +Messages
-            sync/0,
-            sync/1,                     % +Timeout
-            async_errors/1,             % -Errors
-            emergency_stop/0,
-            reset_emergency_stop/0,
-            emergency_stopped/0,
-            critical_section/2,         % +Name, +Options
-            current_critical_section/2, % ?Name, ?Options
-            enter/1,                    % +Name
-            enter/2,                    % +Name, +Timeout
-            enter/3,                    % +Name, +Timeout, :Options
-            leave/1,                    % +Name
-            with_critical_section/2,    % +Sections, :Goal
-            with_critical_section/3,    % +Sections, :Goal, +Options
-            critical_queue/3,           % +Name, -Holder, -Waiting
-            set_worker_pool/1,          % +Options
-            worker_pool/1,              % -Options
-            a_kind_of/2,                % ?Instance, ?Class
-            instance_of/2,              % ?Instance, ?Class
-            inst/3,                     % ?Instance, ?Var, ?Value
-            instance_port/2,            % ?Instance, ?Port
-            connect_port/2,             % +Port, +Device
-            disconnect_port/1,          % +Port
-            port_connection/2,          % ?Port, ?Device
-            connect_cell_ports/2,       % +Cell, -Connections
-            instance_device/2,          % +Instance, -Device
-            name_server/1,              % ?Name
-            name_space/1,               % -Names
-            op(600, xfy, ::),
-            op(600, xfy, :&),
-            op(600, xfy, :<<:),
-            op(600, xfy, :<<)
-          ]).
-:- use_module(proloop/names, [name_server/1, name_space/1]).
-:- use_module(proloop/objects).
-:- use_module(proloop/messages).
-:- use_module(proloop/critical).
-:- use_module(proloop/workers, [set_worker_pool/1, worker_pool/1]).
-:- use_module(proloop/ports).
+:- module(proloop, []).
+
+% The facade exports what a PROLoop program calls and nothing else.  Of
+% proloop_objects only the instance queries: its other exports are what
+% the class compiler declares classes and methods with.  exclusive/2 is
+% what exclusive/1 in a method body compiles to, begin_wait/1 serves
+% deadlock detection in the mailboxes and the worker pool, and the rest
+% of proloop_names and proloop_workers is the machinery of sending.
+:- reexport(proloop/objects, [a_kind_of/2, instance_of/2, inst/3, instance_port/2]).
+:- reexport(proloop/messages, except([exclusive/2])).
+:- reexport(proloop/critical, except([begin_wait/1])).
+:- reexport(proloop/workers, [set_worker_pool/1, worker_pool/1]).
+:- reexport(proloop/ports).
+:- reexport(proloop/names, [name_server/1, name_space/1]).
 
 /** <module> PROLoop
 

@@ -6,6 +6,7 @@
 :- use_module(library(time), [call_with_time_limit/2]).
 :- use_module(library(proloop/cell)).
 :- use_module(library(proloop/kinematics), [rvm1_backward/2]).
+:- use_module(lib/eventually).
 
 two_arms([ arm(a1, [base(0, 0, 0)]),
            arm(a2, [base(700, 0, 0), yaw(180)]),
@@ -102,13 +103,9 @@ paced_work(C, Arm, Pause, Ready, Go) :-
            ( cell_command(C, Arm, Cmd, _), sleep(Pause) )),
     cell_detach(C).
 
-busy_wait(C, Arm) :-
+busy(C, Arm) :-
     cell_arm_state(C, Arm, State),
-    (   memberchk(busy(true), State)
-    ->  true
-    ;   sleep(0.001),
-        busy_wait(C, Arm)
-    ).
+    memberchk(busy(true), State).
 
 signal_stops(C) :-
     thread_self(Me),
@@ -117,7 +114,7 @@ signal_stops(C) :-
                     catch(cell_command(C, arm1, "MJ 120,0,0,0,0", _), stop, true) ),
                   T, []),
     thread_get_message(started),
-    busy_wait(C, arm1),
+    eventually(busy(C, arm1), 10),
     thread_signal(T, throw(stop)),
     thread_join(T, Status),
     assertion(Status == true),

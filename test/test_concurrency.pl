@@ -12,6 +12,7 @@
 :- use_module(programs/concurrent_robots).
 :- use_module(programs/waiting_robots).
 :- use_module(lib/section_waits).
+:- use_module(lib/eventually).
 :- discontiguous test/1, test/2.
 
 with_queues(Queues, Goal) :-
@@ -196,23 +197,14 @@ test(destroyed_object_releases_mailbox) :-
              Name :<<: echo(a, _),
              sync,
              Name :: destroy )),
-    wait_thread_count_at_most(Before),
-    thread_count(After),
-    assertion(After =< Before).
+    eventually(thread_count_at_most(Before), 10).
 
 thread_count(N) :-
     aggregate_all(count, thread_property(_, status(running)), N).
 
-wait_thread_count_at_most(N) :-
-    wait_thread_count_at_most(N, 5000).
-wait_thread_count_at_most(N, Tries) :-
-    thread_count(C),
-    (   C =< N
-    ->  true
-    ;   Tries > 0
-    ->  sleep(0.001), T1 is Tries - 1, wait_thread_count_at_most(N, T1)
-    ;   true
-    ).
+thread_count_at_most(N) :-
+    thread_count(Count),
+    Count =< N.
 
 %   Each message tells which one ran before it.  Posting and syncing cost
 %   the same per list however many are outstanding, so this takes seconds;
@@ -235,15 +227,9 @@ test(partial_list, [throws(error(type_error(list, [echo(a, _)|foo]), _))]) :-
 
 :- end_tests(par_ii).
 
-wait_errors(N) :-
-    wait_errors(N, 10000).
-wait_errors(N, Tries) :-
-    (   aggregate_all(count, proloop_messages:async_error_(_, _, _), C), C >= N
-    ->  true
-    ;   Tries > 0
-    ->  sleep(0.001), T1 is Tries - 1, wait_errors(N, T1)
-    ;   fail
-    ).
+errors_kept(N) :-
+    aggregate_all(count, proloop_messages:async_error_(_, _, _), Count),
+    Count >= N.
 
 %   What objects may hold while they exist: atoms, flags, message queues,
 %   mutexes, threads and the dynamic facts of PROLoop's modules.
@@ -279,19 +265,18 @@ object_cycle(Count) :-
             forall(member(Name, Names), Name :: destroy) ).
 
 %   Mailbox threads end, and destroy their queues, after their objects,
-%   and what an ended thread referred to goes some time after it: polls,
-%   a thousand times at most, until Resources are within those of Before
-%   (allowing a fixed slack of atoms), and gives the last ones otherwise.
+%   and what an ended thread referred to goes some time after it: waits
+%   until Resources are within those of Before (allowing a fixed slack of
+%   atoms), and gives the last ones when they are not within ten seconds,
+%   so that the test's assertions name the resource that stays.
 settled_resources(Before, Resources) :-
-    between(1, 1000, _),
+    catch(eventually(settled(Before, Resources), 10),
+          error(timeout_error(_, _), _),
+          resources(Resources)).
+
+settled(Before, Resources) :-
     resources(Resources),
-    (   within(Before, Resources)
-    ->  !
-    ;   sleep(0.01),
-        fail
-    ).
-settled_resources(_, Resources) :-
-    resources(Resources).
+    within(Before, Resources).
 
 within(resources(Atoms0, Flags0, Queues0, Mutexes0, Threads0, Facts0),
        resources(Atoms, Flags, Queues, Mutexes, Threads, Facts)) :-
@@ -371,7 +356,7 @@ test(problems_are_kept_and_cleared, [true(Kept-Again == [async_error(cw_1, explo
                   cw_1 :<< refuse,
                   cw_1 :<< signal(Done, marker),
                   thread_get_message(Done, marker, [timeout(5)]),
-                  wait_errors(2) )),
+                  eventually(errors_kept(2), 10) )),
     async_errors(Kept0),
     msort(Kept0, Kept),
     async_errors(Again).

@@ -1,29 +1,13 @@
 :- module(test_critical, []).
 :- use_module(library(plunit)).
 :- use_module(lib/section_waits).
+:- use_module(lib/eventually).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(proloop/critical)).
 
 :- dynamic counter/1, inside/1, order/1.
 :- discontiguous test/1, test/2.
-
-%   wait_until(:Condition): polls an observable state until it holds.
-%   The tests synchronise on states (who holds, who waits), never on the
-%   passing of time; the bound only turns a bug into a failure.
-:- meta_predicate wait_until(0).
-wait_until(Condition) :-
-    wait_until(Condition, 20000).
-
-wait_until(Condition, Tries) :-
-    (   call(Condition)
-    ->  true
-    ;   Tries > 0
-    ->  sleep(0.0005),
-        Tries1 is Tries - 1,
-        wait_until(Condition, Tries1)
-    ;   fail
-    ).
 
 waiting_on(Section, Thread) :-
     critical_queue(Section, _, Waiting),
@@ -255,7 +239,7 @@ fifo_round(Order) :-
 %   requests arrive in a known order.
 queue_waiter(Name, Threads0, [T|Threads0]) :-
     thread_create(with_critical_section(fifo, assertz(order(Name))), T),
-    wait_until(waiting_on(fifo, T)).
+    eventually(waiting_on(fifo, T), 10).
 
 test(deadlock_detected) :-
     forall(between(1, 20, _), deadlock_round).
@@ -266,7 +250,7 @@ deadlock_round :-
     thread_self(Me),
     enter(dl_a),
     thread_create(deadlock_partner(Me), Partner),
-    wait_until(holds(dl_b, Partner)),
+    eventually(holds(dl_b, Partner), 10),
     catch(enter(dl_b), E, true),
     leave(dl_a),
     thread_join(Partner, PartnerStatus),
@@ -285,10 +269,7 @@ deadlock_round :-
 %   the two requests closes the cycle.
 deadlock_partner(Partner) :-
     enter(dl_b),
-    (   wait_until(( waiting_on(dl_b, Partner) ; \+ holds(dl_a, Partner) ))
-    ->  true
-    ;   true
-    ),
+    eventually(( waiting_on(dl_b, Partner) ; \+ holds(dl_a, Partner) ), 10),
     catch(( enter(dl_a), leave(dl_a) ), E, true),
     leave(dl_b),
     (   nonvar(E) -> throw(E) ; true ).
@@ -303,7 +284,7 @@ test(deadlock_cycle_names_both) :-
                     catch(enter(cy_a), _, true),
                     leave(cy_a), leave(cy_b) ), Partner),
     thread_get_message(has_b),
-    wait_until(waiting_on(cy_a, Partner)),
+    eventually(waiting_on(cy_a, Partner), 10),
     catch(enter(cy_b), proloop_deadlock(Cycle), true),
     leave(cy_a),
     thread_join(Partner, true),
@@ -353,7 +334,7 @@ cancel_waiter_round :-
     critical_section(cancel, []),
     enter(cancel),
     thread_create(catch(enter(cancel), cancelled, true), T),
-    wait_until(waiting_on(cancel, T)),
+    eventually(waiting_on(cancel, T), 10),
     thread_signal(T, throw(cancelled)),
     thread_join(T, Status),
     critical_queue(cancel, _, Waiting),
@@ -386,7 +367,7 @@ racing_grant_round :-
     critical_section(race, []),
     enter(race),
     thread_create(catch(with_critical_section(race, true), cancelled, true), T),
-    wait_until(waiting_on(race, T)),
+    eventually(waiting_on(race, T), 10),
     leave(race),
     catch(thread_signal(T, throw(cancelled)), _, true),
     thread_join(T, _),

@@ -9,6 +9,7 @@
 :- use_module(programs/cell_robots).
 :- use_module(programs/cell_conveyors).
 :- use_module(programs/not_proloop, []).
+:- use_module(lib/eventually).
 
 :- prolog_load_context(directory, Dir),
    asserta(test_directory(Dir)).
@@ -99,17 +100,9 @@ test(classes_are_names, [true(subtract([cr_robot, cr_arm, cr_small_arm, object],
 
 :- end_tests(classes).
 
-%   created_soon(+Name, +Tries) waits until an object named Name exists,
-%   looking Tries times at most.
-created_soon(Name, Tries) :-
-    (   name_space(Names),
-        memberchk(Name, Names)
-    ->  true
-    ;   Tries > 0
-    ->  sleep(0.001),
-        Tries1 is Tries - 1,
-        created_soon(Name, Tries1)
-    ).
+created(Name) :-
+    name_space(Names),
+    memberchk(Name, Names).
 
 :- begin_tests(creation).
 
@@ -199,7 +192,7 @@ test(example_4_4_instance_creates_by_par_ii,
 test(example_4_4_instance_creates_by_par_iii,
      [cleanup(to_by_par_iii :: destroy), true(Class == cr_arm)]) :-
     cr_robot_1 :<< [create(to_by_par_iii, none)],
-    created_soon(to_by_par_iii, 10000),
+    eventually(created(to_by_par_iii), 10),
     a_kind_of(to_by_par_iii, Class).
 test(example_4_4_created_instance_creates_too,
      [cleanup(Name :: destroy), true(Class == cr_arm)]) :-

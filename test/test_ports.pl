@@ -9,6 +9,7 @@
 :- use_module(library(readutil)).
 :- use_module(library(proloop)).
 :- use_module(library(proloop/cell)).
+:- use_module(lib/eventually).
 
 class(tp_device, object, []).
 
@@ -84,20 +85,15 @@ next_line(In, Line) :-
     split_string(Line0, "", "\r", [Line]).
 
 %   async_errors_soon(+N, -Errors) waits until N PAR_III problems are
-%   kept, looking 10,000 times at most, and takes them, sorted.
+%   kept and takes them, sorted.
 async_errors_soon(N, Errors) :-
-    async_errors_soon(N, 10000, Errors0),
+    eventually(errors_kept(N), 10),
+    async_errors(Errors0),
     msort(Errors0, Errors).
 
-async_errors_soon(N, Tries, Errors) :-
-    (   aggregate_all(count, proloop_messages:async_error_(_, _, _), Count),
-        Count >= N
-    ->  async_errors(Errors)
-    ;   Tries > 0
-    ->  sleep(0.001),
-        Tries1 is Tries - 1,
-        async_errors_soon(N, Tries1, Errors)
-    ).
+errors_kept(N) :-
+    aggregate_all(count, proloop_messages:async_error_(_, _, _), Count),
+    Count >= N.
 
 error_of(Goal, Error) :-
     catch(Goal, Error0, true),

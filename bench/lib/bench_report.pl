@@ -1,6 +1,6 @@
 :- module(bench_report,
           [ best_time/3,                % :Goal, +Runs, -Seconds
-            write_text_file/2,          % +File, +Text
+            print_report/2,             % +File, :Goal
             svg_bar_chart/3,            % +File, +Title, +Bars
             svg_bar_chart/4             % +File, +Title, +Bars, +Scale
           ]).
@@ -8,14 +8,18 @@
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(filesex)).
+:- use_module(library(proloop/svg)).
 
 /** <module> Measuring and reporting for the benchmarks in bench/
 
-Each benchmark measures its cases side by side in one run, prints a
-table, and writes its figures under out/bench/.
+Each benchmark measures its cases side by side in one run, prints its
+tables and keeps them in a text file (print_report/2), and draws its
+figures as SVG under out/bench/.
 */
 
-:- meta_predicate best_time(0, +, -).
+:- meta_predicate
+    best_time(0, +, -),
+    print_report(+, 0).
 
 %!  best_time(:Goal, +Runs, -Seconds) is det.
 %
@@ -35,11 +39,16 @@ time_once(Goal, _, Seconds) :-
     get_time(T1),
     Seconds is T1 - T0.
 
-%!  write_text_file(+File, +Text) is det.
+%!  print_report(+File, :Goal) is det.
 %
-%   Writes Text to File, creating its directory.
+%   Prints what Goal writes to current_output, the tables of a
+%   benchmark, and writes the same text to File, creating its directory:
+%   the file of a run then holds exactly what the run showed.
 
-write_text_file(File, Text) :-
+print_report(File, Goal) :-
+    must_be(atomic, File),
+    with_output_to(string(Text), Goal),
+    write(Text),
     file_directory_name(File, Dir),
     make_directory_path(Dir),
     setup_call_cleanup(open(File, write, Out),
@@ -62,6 +71,7 @@ svg_bar_chart(File, Title, Bars) :-
 
 svg_bar_chart(File, Title, Bars, Scale) :-
     must_be(oneof([log, linear]), Scale),
+    must_be(list, Bars),
     length(Bars, N),
     Height is 60 + N*34,
     maplist([bar(_, V, _, _), V]>>true, Bars, Values),
@@ -70,17 +80,14 @@ svg_bar_chart(File, Title, Bars, Scale) :-
     ->  AxisMax is 10**ceiling(log10(max(10, Max)))
     ;   AxisMax is max(Max, 1.0e-9)
     ),
-    file_directory_name(File, Dir),
-    make_directory_path(Dir),
-    setup_call_cleanup(
-        open(File, write, Out),
-        ( format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="820" height="~d" font-family="sans-serif" font-size="13">~n', [Height]),
-          format(Out, '<rect width="100%" height="100%" fill="white"/>~n', []),
-          format(Out, '<text x="10" y="22" font-size="15" font-weight="bold">~w (~w scale)</text>~n', [Title, Scale]),
-          foldl(svg_bar(Out, Scale, AxisMax), Bars, 0, _),
-          format(Out, '</svg>~n', [])
-        ),
-        close(Out)).
+    format(atom(Heading), '~w (~w scale)', [Title, Scale]),
+    svg_file(File, [width=820, height=Height, 'font-family'='sans-serif', 'font-size'=13],
+             bar_chart(Heading, Scale, AxisMax, Bars)).
+
+bar_chart(Heading, Scale, AxisMax, Bars, Out) :-
+    svg_element(Out, rect, [width='100%', height='100%', fill=white]),
+    svg_element(Out, text, [x=10, y=22, 'font-size'=15, 'font-weight'=bold], [Heading]),
+    foldl(svg_bar(Out, Scale, AxisMax), Bars, 0, _).
 
 svg_bar(Out, Scale, AxisMax, bar(Label, Value, Unit, Colour), I, I1) :-
     I1 is I + 1,
@@ -90,11 +97,12 @@ svg_bar(Out, Scale, AxisMax, bar(Label, Value, Unit, Colour), I, I1) :-
     ;   Width is max(2, 400 * Value / AxisMax)
     ),
     TextY is Y + 17,
-    format(Out, '<text x="10" y="~d">~w</text>~n', [TextY, Label]),
-    format(Out, '<rect x="300" y="~d" width="~1f" height="24" fill="~w"/>~n', [Y, Width, Colour]),
+    svg_element(Out, text, [x=10, y=TextY], [Label]),
+    svg_element(Out, rect, [x=300, y=Y, width=Width, height=24, fill=Colour]),
     LabelX is 306 + Width,
     figure(Value, Figure),
-    format(Out, '<text x="~1f" y="~d">~w ~w</text>~n', [LabelX, TextY, Figure, Unit]).
+    format(atom(Text), '~w ~w', [Figure, Unit]),
+    svg_element(Out, text, [x=LabelX, y=TextY], [Text]).
 
 figure(Value, Figure) :-
     (   Value >= 100 -> format(atom(Figure), '~0f', [Value])

@@ -12,6 +12,8 @@
             unbind_receiver/1,          % +Receiver
             deliver/2,                  % +Receiver, +Message
             delivery_goal/3,            % +Receiver, +Message, -Goal
+            message_list/3,             % @Messages, -List, :Refuse
+            must_be_message/2,          % @Message, :Refuse
             receiver_error/3,           % +Formal, +Receiver, +Message
             stop_dispatch/0,
             resume_dispatch/0
@@ -170,6 +172,48 @@ delivery_goal(Receiver, Message, Goal) :-
                ->  Send
                ;   proloop_dispatch:undelivered(Receiver, Message)
                )
+    ).
+
+%!  message_list(@Messages, -List, :Refuse) is det.
+%
+%   List is the list of messages that a send of Messages delivers:
+%   Messages itself if it is a proper list, else the one message
+%   [Messages].  The messages are not checked (see must_be_message/2):
+%   a SEQ send checks each when it comes to it.  Every sender, to an
+%   object or to a port, makes this check, and raises its own error
+%   with call(Refuse, Formal, Culprit), which must not return.
+%
+%   @error instantiation_error if Messages is unbound
+%   @error type_error(list, Messages) for a partial or improper list
+
+:- meta_predicate
+    message_list(?, -, 2),
+    must_be_message(?, 2).
+
+message_list(Messages, List, Refuse) :-
+    (   var(Messages)
+    ->  call(Refuse, instantiation_error, Messages)
+    ;   is_list(Messages)
+    ->  List = Messages
+    ;   Messages = [_|_]
+    ->  call(Refuse, type_error(list, Messages), Messages)
+    ;   List = [Messages]
+    ).
+
+%!  must_be_message(@Message, :Refuse) is det.
+%
+%   Checks that Message is callable, raising the error with
+%   call(Refuse, Formal, Message) otherwise, as message_list/3 does.
+%
+%   @error instantiation_error if Message is unbound
+%   @error type_error(callable, Message) if it is not callable
+
+must_be_message(Message, Refuse) :-
+    (   var(Message)
+    ->  call(Refuse, instantiation_error, Message)
+    ;   callable(Message)
+    ->  true
+    ;   call(Refuse, type_error(callable, Message), Message)
     ).
 
 % No clause of the dispatch predicate gave a solution: fail if Receiver

@@ -15,6 +15,7 @@
 :- use_module(library(pairs)).
 :- use_module(library(proloop/task_graph)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/svg)).
 
 /** <module> Gantt charts and allocation files
 
@@ -519,47 +520,53 @@ gantt_svg(Schedule, File, Options) :-
     must_be(list, Options),
     schedule_parts(Schedule, Length, Lower, Status, Slots, Processors, Options),
     must_be(atomic, File),
-    file_directory_name(File, Dir),
-    make_directory_path(Dir),
-    setup_call_cleanup(
-        open(File, write, Out, [encoding(utf8)]),
-        write_svg(Out, Length, Lower, Status, Slots, Processors, Options),
-        close(Out)).
-
-write_svg(Out, Length, Lower, Status, [], Processors, _) :-
-    !,
-    Left = 60, Width is Left + 900 + 20,
-    svg_header(Out, Width, 70, Left, Length, Lower, Status, Processors),
-    format(Out, '<text x="~w" y="50">No tasks: the schedule is empty.</text>~n',
-           [Left]),
-    format(Out, '</svg>~n', []).
-write_svg(Out, Length, Lower, Status, Slots, Processors, Options) :-
-    row_labels(Options, Processors, Labels, LabelWidth),
-    Left is max(60, 20 + 7 * LabelWidth), Top = 40, RowH = 36, ChartW = 900,
+    chart_geometry(Top, RowH, ChartW),
+    (   Slots == []
+    ->  Left = 60, Height = 70, Labels = []
+    ;   row_labels(Options, Processors, Labels, LabelWidth),
+        Left is max(60, 20 + 7 * LabelWidth),
+        Height is Top + Processors * RowH + 50
+    ),
     Width is Left + ChartW + 20,
-    Height is Top + Processors * RowH + 50,
+    svg_file(File, [width=Width, height=Height, 'font-family'='sans-serif', 'font-size'=12],
+             write_svg(Left, Labels, Length, Lower, Status, Slots, Processors)).
+
+%   chart_geometry(-Top, -RowHeight, -Width): where the rows of an SVG
+%   chart start, how high each is and how wide the time axis is, in
+%   pixels.
+
+chart_geometry(40, 36, 900).
+
+write_svg(Left, _, Length, Lower, Status, [], Processors, Out) :-
+    !,
+    svg_title(Out, Left, Length, Lower, Status, Processors),
+    svg_element(Out, text, [x=Left, y=50], ['No tasks: the schedule is empty.']).
+write_svg(Left, Labels, Length, Lower, Status, Slots, Processors, Out) :-
+    chart_geometry(Top, RowH, ChartW),
     Scale = scale(ChartW, max(1, Length)),
-    svg_header(Out, Width, Height, Left, Length, Lower, Status, Processors),
+    svg_title(Out, Left, Length, Lower, Status, Processors),
     forall(nth1(P, Labels, Label),
            svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length)),
     AxisY is Top + Processors * RowH + 5,
-    svg_axis(Out, Length, Left, AxisY, Scale, ChartW),
-    format(Out, '</svg>~n', []).
+    svg_axis(Out, Length, Left, AxisY, Scale, ChartW).
 
-svg_header(Out, Width, Height, Left, Length, Lower, Status, Processors) :-
-    format(Out, '<?xml version="1.0" encoding="UTF-8"?>~n', []),
-    format(Out, '<svg xmlns="http://www.w3.org/2000/svg" width="~w" height="~w" \c
-                 font-family="sans-serif" font-size="12">~n', [Width, Height]),
-    format(Out, '<defs><pattern id="idle" width="6" height="6" \c
-                 patternUnits="userSpaceOnUse" patternTransform="rotate(45)">\c
-                 <line x1="0" y1="0" x2="0" y2="6" stroke="#ccc" stroke-width="2"/>\c
-                 </pattern></defs>~n', []),
-    format(Out, '<text x="~w" y="20" font-size="14">Length ~w (~w, lower bound ~w) \c
-                 on ~w processors</text>~n', [Left, Length, Status, Lower, Processors]).
+%   svg_title(+Out, +Left, +Length, +Lower, +Status, +Processors): the
+%   hatching of idle time, and the title line.
+svg_title(Out, Left, Length, Lower, Status, Processors) :-
+    svg_element(Out, defs, [],
+                [ element(pattern, [ id=idle, width=6, height=6,
+                                     patternUnits=userSpaceOnUse,
+                                     patternTransform='rotate(45)' ],
+                          [ element(line, [ x1=0, y1=0, x2=0, y2=6, stroke='#ccc',
+                                            'stroke-width'=2 ], []) ])
+                ]),
+    format(atom(Title), 'Length ~w (~w, lower bound ~w) on ~w processors',
+           [Length, Status, Lower, Processors]),
+    svg_element(Out, text, [x=Left, y=20, 'font-size'=14], [Title]).
 
 %   svg_x(+Scale, +Time, -X): the distance of Time from the left of the
 %   chart, a rational number, exact for lengths beyond the range of
-%   floats (format/2 writes it with ~3f).
+%   floats.
 
 svg_x(scale(ChartW, Length), Time, X) :-
     X is Time * ChartW rdiv Length.
@@ -569,10 +576,9 @@ svg_row(Out, P, Label, Slots, Left, Top, RowH, Scale, Length) :-
     BoxH is RowH - 6,
     TextY is Y + RowH / 2 + 4,
     svg_x(Scale, Length, RowW),
-    xml_escaped(Label, Escaped),
-    format(Out, '<text x="10" y="~w">~w</text>~n', [TextY, Escaped]),
-    format(Out, '<rect x="~w" y="~w" width="~3f" height="~w" fill="url(#idle)" \c
-                 stroke="#999"/>~n', [Left, Y, RowW, BoxH]),
+    svg_element(Out, text, [x=10, y=TextY], [Label]),
+    svg_element(Out, rect, [ x=Left, y=Y, width=RowW, height=BoxH, fill='url(#idle)',
+                             stroke='#999' ]),
     forall(member(slot(Name, P, Start, End), Slots),
            svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale)).
 
@@ -584,42 +590,29 @@ svg_slot(Out, Name, Start, End, Left, Y, BoxH, Scale) :-
     term_hash(Name, Hash),
     Hue is Hash mod 360,
     format(atom(Label), '~w', [Name]),
-    xml_escaped(Label, Escaped),
-    format(Out, '<rect x="~3f" y="~w" width="~3f" height="~w" \c
-                 fill="hsl(~w,60%,75%)" stroke="#333"><title>~w: ~w-~w</title></rect>~n',
-           [X, Y, W, BoxH, Hue, Escaped, Start, End]),
+    format(atom(Fill), 'hsl(~w,60%,75%)', [Hue]),
+    format(atom(Tip), '~w: ~w-~w', [Label, Start, End]),
+    svg_element(Out, rect, [x=X, y=Y, width=W, height=BoxH, fill=Fill, stroke='#333'],
+                [element(title, [], [Tip])]),
     atom_length(Label, L),
     (   W >= L * 7 + 2
     ->  TX is X + W rdiv 2,
         TY is Y + BoxH / 2 + 4,
-        format(Out, '<text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
-               [TX, TY, Escaped])
+        svg_element(Out, text, [x=TX, y=TY, 'text-anchor'=middle], [Label])
     ;   true
     ).
 
 svg_axis(Out, Length, Left, Y, Scale, ChartW) :-
     X1 is Left + ChartW,
-    format(Out, '<line x1="~w" y1="~w" x2="~w" y2="~w" stroke="#000"/>~n',
-           [Left, Y, X1, Y]),
+    svg_element(Out, line, [x1=Left, y1=Y, x2=X1, y2=Y, stroke='#000']),
     tick_step(Length, 100, Step),
     ticks(Length, Step, Ticks),
     forall(member(T, Ticks),
            ( svg_x(Scale, T, X0),
              X is Left + X0,
              Y2 is Y + 5, TY is Y + 18,
-             format(Out, '<line x1="~3f" y1="~w" x2="~3f" y2="~w" stroke="#000"/>\c
-                          <text x="~3f" y="~w" text-anchor="middle">~w</text>~n',
-                    [X, Y, X, Y2, X, TY, T]) )).
-
-xml_escaped(Atom, Escaped) :-
-    atom_codes(Atom, Codes),
-    foldl(escape_code, Codes, Parts, []),
-    atom_codes(Escaped, Parts).
-
-escape_code(0'<, Parts, Rest) :- !, append(`&lt;`, Rest, Parts).
-escape_code(0'>, Parts, Rest) :- !, append(`&gt;`, Rest, Parts).
-escape_code(0'&, Parts, Rest) :- !, append(`&amp;`, Rest, Parts).
-escape_code(C, [C|Rest], Rest).
+             svg_element(Out, line, [x1=X, y1=Y, x2=X, y2=Y2, stroke='#000']),
+             svg_element(Out, text, [x=X, y=TY, 'text-anchor'=middle], [T]) )).
 
 
                  /*******************************

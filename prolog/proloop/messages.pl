@@ -61,9 +61,10 @@ how a method is found.
 
 In a module that loads library(proloop), a SEQ send whose message (or
 list of messages) is written out in the source is compiled to direct
-calls of the dispatch predicates; other sends go through the run-time
-path.  In a method body, `port Op Messages` sends to the port of self
-with any of the operators (library(proloop/ports)).
+calls of the dispatch predicates (library(proloop/method_compiler));
+other sends go through the run-time path.  In a method body, `port Op
+Messages` sends to the port of self with any of the operators
+(library(proloop/ports)).
 */
 
 %!  ::(+Receiver, +Messages) is nondet.
@@ -80,13 +81,13 @@ with any of the operators (library(proloop/ports)).
 %   @error existence_error(method, Name/Arity) if Receiver does not
 %   understand a message.
 
+% Every SEQ send that is not compiled comes here, so a good send does
+% not pay for message_list/3; that raises the error of a bad one.
 Receiver :: Messages :-
-    (   var(Messages)
-    ->  receiver_error(instantiation_error, Receiver, Messages)
-    ;   is_list(Messages)
+    (   is_list(Messages)
     ->  send_each(Messages, Receiver)
-    ;   Messages = [_|_]
-    ->  receiver_error(type_error(list, Messages), Receiver, Messages)
+    ;   ( var(Messages) ; Messages = [_|_] )
+    ->  message_list(Messages, _, sent_to(Receiver))
     ;   deliver(Receiver, Messages)
     ).
 
@@ -94,36 +95,6 @@ send_each([], _).
 send_each([Message|Messages], Receiver) :-
     deliver(Receiver, Message),
     send_each(Messages, Receiver).
-
-% The message text is known here, so the dispatch predicate is too: the
-% send becomes one direct, first-argument indexed call.
-compiled_send(Receiver, Messages, Goal) :-
-    nonvar(Messages),
-    (   is_list(Messages)
-    ->  maplist(compiled_message(Receiver), Messages, Goals),
-        conjunction(Goals, Goal)
-    ;   compiled_message(Receiver, Messages, Goal)
-    ).
-
-compiled_message(Receiver, Message, Goal) :-
-    callable(Message),
-    Message \= [_|_],
-    delivery_goal(Receiver, Message, Goal).
-
-conjunction([], true).
-conjunction([Goal], Goal) :-
-    !.
-conjunction([Goal|Goals], (Goal, Conjunction)) :-
-    conjunction(Goals, Conjunction).
-
-:- multifile user:goal_expansion/2.
-:- dynamic user:goal_expansion/2.
-
-user:goal_expansion(Receiver :: Messages, Goal) :-
-    prolog_load_context(module, Module),
-    proloop_objects:program_module(Module),
-    compiled_send(Receiver, Messages, Goal).
-
 
                  /*******************************
                  *     CONCURRENT OPERATORS     *
@@ -222,15 +193,8 @@ async_errors(Errors) :-
 
 checked_send(Receiver, Messages, List) :-
     not_stopped,
-    (   var(Messages)
-    ->  receiver_error(instantiation_error, Receiver, Messages)
-    ;   is_list(Messages)
-    ->  List = Messages
-    ;   Messages = [_|_]
-    ->  receiver_error(type_error(list, Messages), Receiver, Messages)
-    ;   List = [Messages]
-    ),
-    forall(member(Message, List), callable_message(Receiver, Message)),
+    message_list(Messages, List, sent_to(Receiver)),
+    forall(member(Message, List), must_be_message(Message, sent_to(Receiver))),
     (   var(Receiver)
     ->  receiver_error(instantiation_error, Receiver, Messages)
     ;   \+ atom(Receiver)
@@ -240,13 +204,10 @@ checked_send(Receiver, Messages, List) :-
     ;   receiver_error(existence_error(object, Receiver), Receiver, Messages)
     ).
 
-callable_message(Receiver, Message) :-
-    (   var(Message)
-    ->  receiver_error(instantiation_error, Receiver, Message)
-    ;   callable(Message)
-    ->  true
-    ;   receiver_error(type_error(callable, Message), Receiver, Message)
-    ).
+% A message or list of messages to Receiver that cannot be sent is the
+% sender's error about that receiver.
+sent_to(Receiver, Formal, Culprit) :-
+    receiver_error(Formal, Receiver, Culprit).
 
 %!  exclusive(+Self, :Goal) is semidet.
 %

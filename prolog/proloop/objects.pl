@@ -1,27 +1,27 @@
 /*  PROLoop object system: classes, methods, instances, instance variables.
 
-    A PROLoop program is an ordinary module that loads library(proloop).
-    Its class/3 and method declarations are compiled at load time into
-    ordinary clauses of that module; inheritance is resolved at the same
-    time into the dispatch tables of library(proloop/dispatch).
+    The classes of a program are declared here by the method compiler
+    (library(proloop/method_compiler)) as it loads the program;
+    inheritance is resolved at the same time into the dispatch tables of
+    library(proloop/dispatch).
 */
 
 :- module(proloop_objects,
           [ a_kind_of/2,                % ?Instance, ?Class
             instance_of/2,              % ?Instance, ?Class
             inst/3,                     % ?Instance, ?Var, ?Value
-            instance_port/2             % ?Instance, ?Port
+            instance_port/2,            % ?Instance, ?Port
+            declare_class/6,            % +Class, +Father, +Vars, +Module, +File, +Line
+            declare_method/4,           % +Class, +Name, +Arity, +Module:Implementation
+            withdraw_classes/1          % +File
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
-:- use_module(library(occurs), [sub_term/2]).
 :- use_module(names).
 :- use_module(dispatch).
 :- use_module(mailbox, [close_mailbox/1]).
 :- use_module(locks, [destroy_object_lock/1]).
-
-:- op(600, xfy, ::).
 
 /** <module> PROLoop classes, methods and instances
 
@@ -46,7 +46,9 @@ write self's variables.
 
 A method of class C named f/N becomes the predicate 'C::f'/N+1 of the
 program module, the receiver being the last argument, so clause indexing
-on the method's own arguments works as for any predicate.
+on the method's own arguments works as for any predicate.  The method
+compiler makes those clauses and declares classes and methods here with
+declare_class/6 and declare_method/4.
 
 The root class `object` gives every instance get_val/2, set_val/2,
 class/1, destroy/0 and create(Name, Port), which creates an instance of
@@ -67,9 +69,7 @@ server.
     method_def/4,           % Class, Name, Arity, Module:Implementation
     class_method/4,         % Class, Name, Arity, Module:Implementation
     ivar/3,                 % Instance, Var, Value
-    port/2,                 % Instance, Port
-    current_program_class/2,% File, Class | failed(Class)
-    loaded_program/1.       % File
+    port/2.                 % Instance, Port
 
 %!  a_kind_of(?Instance, ?Class) is nondet.
 %
@@ -325,87 +325,22 @@ super_message(Father, Self, Message) :-
 
 
                  /*******************************
-                 *        LOAD-TIME PROGRAM     *
+                 *         DECLARATIONS         *
                  *******************************/
 
-%   program_module(+Module) is true when Module loaded library(proloop):
-%   only there are class/3 and method declarations PROLoop's to compile.
-
-program_module(Module) :-
-    Module \== proloop_objects,
-    predicate_property(Module:a_kind_of(_, _), imported_from(proloop_objects)).
-
-program_term(class(_, _, _)).
-program_term(method(_)).
-program_term(method(_, _)).
-program_term((method(_) :- _)).
-program_term(end_of_file).
-
-:- multifile user:term_expansion/2.
-:- dynamic user:term_expansion/2.
-
-user:term_expansion(Term, Clauses) :-
-    program_term(Term),
-    prolog_load_context(module, Module),
-    program_module(Module),
-    prolog_load_context(source, File),
-    source_location(_, Line),
-    expand_program_term(Term, Module, File, Line, Clauses).
-
-expand_program_term(end_of_file, _, File, _, _) :-
-    !,
-    retractall(current_program_class(File, _)),
-    (   class_def(_, _, _, _, File, _)
-    ->  retractall(loaded_program(File)),
-        assertz(loaded_program(File))
-    ;   true
-    ),
-    fail.
-expand_program_term(class(Class, Father, Vars), Module, File, Line, []) :-
-    !,
-    reloading(File),
-    retractall(current_program_class(File, _)),
-    assertz(current_program_class(File, failed(Class))),
-    declare_class(Class, Father, Vars, Module, File, Line),
-    retractall(current_program_class(File, _)),
-    assertz(current_program_class(File, Class)).
-expand_program_term(method(Head, Subgoals), Module, File, _, Clauses) :-
-    !,
-    (   is_list(Subgoals)
-    ->  true
-    ;   throw(error(type_error(list, Subgoals), method_declaration(Head)))
-    ),
-    list_to_conjunction(Subgoals, Body),
-    define_method(Head, Body, Module, File, Clauses).
-expand_program_term(method(Head), Module, File, _, Clauses) :-
-    !,
-    define_method(Head, true, Module, File, Clauses).
-expand_program_term((method(Head) :- Body), Module, File, _, Clauses) :-
-    define_method(Head, Body, Module, File, Clauses).
-
-list_to_conjunction([], true).
-list_to_conjunction([Goal], Goal) :-
-    !.
-list_to_conjunction([Goal|Goals], (Goal, Conjunction)) :-
-    list_to_conjunction(Goals, Conjunction).
-
-% The first class/3 of a file that was loaded before starts a reload:
-% the classes that file declared are withdrawn with their instances, to
-% be declared again, and its static instances created again.
-reloading(File) :-
-    (   retract(loaded_program(File))
-    ->  with_mutex(proloop_objects,
-                   forall(class_def(Class, _, _, _, File, _), withdraw_class(Class)))
-    ;   true
-    ).
-
-withdraw_class(Class) :-
-    retractall(class_def(Class, _, _, _, _, _)),
-    retractall(class_vars(Class, _)),
-    retractall(method_def(Class, _, _, _)),
-    retractall(class_method(Class, _, _, _)),
-    unregister_name(Class, release_receiver(Class)),
-    forall(a_kind_of(Instance, Class), destroy_instance(Instance)).
+%!  declare_class(+Class, +Father, +Vars, +Module, +File, +Line) is det.
+%
+%   Declares Class under Father with the variable declarations Vars, the
+%   class/3 of the program Module at File:Line, and resolves it.  The
+%   method compiler calls this for every class/3 it loads.
+%
+%   @error type_error(atom, Class), type_error(atom, Father),
+%   type_error(list, Vars), domain_error(variable_declaration, Spec),
+%   permission_error(declare, instance_variable, Name) in the context
+%   class_declaration(Class)
+%   @error existence_error(class, Father) if Father is not declared
+%   @error permission_error(create, class, Class) if Class is declared
+%   already, permission_error(inherit_from, class, Father) for a cycle
 
 declare_class(Class, Father, Vars, Module, File, Line) :-
     Declaration = class_declaration(Class),
@@ -470,151 +405,51 @@ unique_variables([Name = _|Vars], Seen, Declaration) :-
     ;   unique_variables(Vars, [Name|Seen], Declaration)
     ).
 
-define_method(Head, Body, Module, File, Clauses) :-
-    method_head(Head, Name, Arity),
-    (   current_program_class(File, Class)
+%!  declare_method(+Class, +Name, +Arity, +Implementation) is det.
+%
+%   Class has a method for the messages Name/Arity, run by
+%   Implementation, a Module:PredicateName whose predicate takes the
+%   message arguments followed by the receiver.  Every receiver of Class
+%   and its subclasses understands the message from now on.  The first
+%   declaration stands: the further clauses of a method's predicate do
+%   not change it.
+%
+%   @error existence_error(class, Class) if Class is not declared
+
+declare_method(Class, Name, Arity, Implementation) :-
+    must_be(atom, Class),
+    must_be(atom, Name),
+    must_be(nonneg, Arity),
+    must_be(callable, Implementation),
+    (   class_def(Class, _, _, _, _, _)
     ->  true
-    ;   throw(error(existence_error(class_declaration, Name/Arity),
-                    method_declaration(Head)))
+    ;   existence_error(class, Class)
     ),
-    (   Class = failed(_)
-    ->  Clauses = []                    % the class was reported already
-    ;   class_def(Class, Father, _, _, _, _),
-        atomic_list_concat([Class, '::', Name], Implementation),
-        Head =.. [Name|Arguments],
-        append(Arguments, [Self], ImplementationArguments),
-        ImplementationHead =.. [Implementation|ImplementationArguments],
-        replace_self(Body, Self, Body1),
-        method_body(Body1, Self, Father, Module, MethodBody0),
-        activation_body(Body1, MethodBody0, Module, MethodBody),
-        ImplementationArity is Arity + 1,
-        Clauses = [ (:- discontiguous(Implementation/ImplementationArity)),
-                    (ImplementationHead :- MethodBody)
-                  ],
-        (   method_def(Class, Name, Arity, _)
-        ->  true
-        ;   with_mutex(proloop_objects,
-                       ( assertz(method_def(Class, Name, Arity, Module:Implementation)),
-                         resolve_class(Class)
-                       ))
-        )
+    (   method_def(Class, Name, Arity, _)
+    ->  true
+    ;   with_mutex(proloop_objects,
+                   ( assertz(method_def(Class, Name, Arity, Implementation)),
+                     resolve_class(Class)
+                   ))
     ).
 
-% A head names the message the method answers: an atom or a compound.
-% A list is callable too, but no send can mean the message '[|]'/2 or
-% [], so it is the mistake of writing head and subgoals as one list.
-method_head(Head, Name, Arity) :-
-    (   var(Head)
-    ->  throw(error(instantiation_error, method_declaration(Head)))
-    ;   ( Head == [] ; Head = [_|_] )
-    ->  throw(error(domain_error(method_head, Head), method_declaration(Head)))
-    ;   callable(Head)
-    ->  functor(Head, Name, Arity)
-    ;   throw(error(type_error(callable, Head), method_declaration(Head)))
-    ).
+%!  withdraw_classes(+File) is det.
+%
+%   Withdraws the classes that File declared, with their instances, so
+%   that File can be loaded again.
 
-% A body that posts PAR_II lists, to objects or to the port, syncs them
-% before the method returns, so that their results are never lost; other
-% bodies pay nothing for it.  The posts are looked for in the body as
-% written, where they are still `Receiver :<<: Messages`.
-activation_body(Written, Body, Module, Activation) :-
-    (   sub_term(Post, Written),
-        compound(Post),
-        compound_name_arity(Post, ':<<:', 2)
-    ->  Activation = proloop_mailbox:sync_activation(Module:Body)
-    ;   Activation = Body
-    ).
+withdraw_classes(File) :-
+    must_be(atom, File),
+    with_mutex(proloop_objects,
+               forall(class_def(Class, _, _, _, File, _), withdraw_class(Class))).
 
-replace_self(Term, Self, Replaced) :-
-    (   Term == self
-    ->  Replaced = Self
-    ;   compound(Term)
-    ->  Term =.. [Functor|Arguments],
-        maplist(replace_self_(Self), Arguments, Replaced1),
-        Replaced =.. [Functor|Replaced1]
-    ;   Replaced = Term
-    ).
-
-replace_self_(Self, Term, Replaced) :-
-    replace_self(Term, Self, Replaced).
-
-% Rewrites the goals of a method body: get_val/2, set_val/2,
-% super :: Messages and port Op Messages need self and the class, which
-% only the method knows.
-% Arguments of meta-predicates are goals too.
-method_body(Goal, _, _, _, Goal) :-
-    var(Goal),
-    !.
-method_body(Control, Self, Father, Module, Expanded) :-
-    control(Control, Expanded, Pairs),
-    !,
-    maplist(method_body_pair(Self, Father, Module), Pairs).
-method_body(get_val(Var, Value), Self, _, _, proloop_objects:get_val(Self, Var, Value)) :-
-    !.
-method_body(set_val(Var, Value), Self, _, _, proloop_objects:set_val(Self, Var, Value)) :-
-    !.
-method_body(exclusive(Goal), Self, Father, Module,
-            proloop_messages:exclusive(Self, Module:Expanded)) :-
-    !,
-    method_body(Goal, Self, Father, Module, Expanded).
-method_body(Receiver :: Messages, Self, Father, _,
-            proloop_objects:send_super(Father, Messages, Self)) :-
-    Receiver == super,
-    !.
-method_body(Send, Self, _, _, proloop_ports:port_send(Operator, Self, Messages)) :-
-    sent_to_port(Send, Operator, Messages),
-    !.
-method_body(par_i(Receiver, Messages, Timeout), Self, _, _,
-            proloop_ports:port_par_i(Self, Messages, Timeout)) :-
-    Receiver == port,
-    !.
-method_body(Goal, Self, Father, Module, Expanded) :-
-    callable(Goal),
-    Goal \= _:_,
-    predicate_property(Module:Goal, meta_predicate(Spec)),
-    !,
-    Goal =.. [Name|Arguments],
-    Spec =.. [_|Specs],
-    maplist(meta_argument(Self, Father, Module), Specs, Arguments, Expanded1),
-    Expanded =.. [Name|Expanded1].
-method_body(Goal, _, _, _, Goal).
-
-% `port Op Messages` sends to the port of self with any operator; self
-% is only known here, in the method, so this is where the port is named.
-% `<<` is PAR_III as `:<<` is.
-sent_to_port(Send, Operator, Messages) :-
-    compound(Send),
-    compound_name_arguments(Send, Written, [Receiver, Messages]),
-    Receiver == port,
-    send_operator(Written, Operator).
-
-send_operator(::, ::).
-send_operator(:&, :&).
-send_operator(:<<:, :<<:).
-send_operator(:<<, :<<).
-send_operator(<<, :<<).
-
-method_body_pair(Self, Father, Module, Goal-Expanded) :-
-    method_body(Goal, Self, Father, Module, Expanded).
-
-control((A, B), (EA, EB), [A-EA, B-EB]).
-control((A ; B), (EA ; EB), [A-EA, B-EB]).
-control((A -> B), (EA -> EB), [A-EA, B-EB]).
-control((A *-> B), (EA *-> EB), [A-EA, B-EB]).
-control(\+ A, \+ EA, [A-EA]).
-
-meta_argument(Self, Father, Module, 0, Goal, Expanded) :-
-    !,
-    method_body(Goal, Self, Father, Module, Expanded).
-meta_argument(Self, Father, Module, ^, Goal, Expanded) :-
-    !,
-    (   nonvar(Goal),
-        Goal = Var^Inner
-    ->  Expanded = Var^ExpandedInner,
-        meta_argument(Self, Father, Module, ^, Inner, ExpandedInner)
-    ;   method_body(Goal, Self, Father, Module, Expanded)
-    ).
-meta_argument(_, _, _, _, Argument, Argument).
+withdraw_class(Class) :-
+    retractall(class_def(Class, _, _, _, _, _)),
+    retractall(class_vars(Class, _)),
+    retractall(method_def(Class, _, _, _)),
+    retractall(class_method(Class, _, _, _)),
+    unregister_name(Class, release_receiver(Class)),
+    forall(a_kind_of(Instance, Class), destroy_instance(Instance)).
 
 
                  /*******************************
@@ -639,9 +474,6 @@ declaration_message(permission_error(create, class, Class),
     [ 'class ~q is declared already, at ~w:~d'-[Class, File, Line] ].
 declaration_message(permission_error(inherit_from, class, Father), class_cycle(Class)) -->
     [ 'class ~q cannot inherit from ~q: that makes a cycle'-[Class, Father] ].
-declaration_message(Formal, method_declaration(Head)) -->
-    [ 'method ~q: '-[Head] ],
-    method_problem(Formal).
 
 declaration_problem(existence_error(class, Father)) -->
     !,
@@ -656,19 +488,6 @@ declaration_problem(permission_error(declare, instance_variable, Name)) -->
     !,
     [ 'variable ~q is declared twice'-[Name] ].
 declaration_problem(Formal) -->
-    '$messages':translate_message(error(Formal, context(_, _))).
-
-method_problem(existence_error(class_declaration, _)) -->
-    !,
-    [ 'no class/3 declaration above it in this file' ].
-method_problem(type_error(list, Subgoals)) -->
-    !,
-    [ 'the subgoals must be a list, found ~q'-[Subgoals] ].
-method_problem(domain_error(method_head, _)) -->
-    !,
-    [ 'a method head is Name or Name(Arguments...), not a list; ',
-      'write method(Head, Subgoals) or method(Head) :- Body' ].
-method_problem(Formal) -->
     '$messages':translate_message(error(Formal, context(_, _))).
 
 :- declare_root_class.

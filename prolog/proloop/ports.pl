@@ -12,6 +12,8 @@
 :- use_module(library(pairs), [pairs_keys_values/3]).
 :- use_module(objects, [instance_port/2]).
 :- use_module(messages, [emergency_stopped/0]).
+:- use_module(dispatch, [message_list/3, must_be_message/2]).
+:- use_module(method_compiler, []).     % port sends are added to its method_goal/3
 :- use_module(mailbox, [post/3]).
 :- use_module(workers, [run_concurrently/2, run_detached/1]).
 :- use_module(deadline, [default_timeout/1, must_be_timeout/1]).
@@ -209,6 +211,28 @@ must_be_device(Port, Device) :-
                  *        PORT OP MESSAGES      *
                  *******************************/
 
+% `port Op Messages` sends to the port of self with any operator; self
+% is only known in the method, so the method compiler names the port
+% there.  `<<` is PAR_III as `:<<` is.
+proloop_method_compiler:method_goal(Send, Self, proloop_ports:port_send(Operator, Self, Messages)) :-
+    sent_to_port(Send, Operator, Messages),
+    !.
+proloop_method_compiler:method_goal(par_i(Receiver, Messages, Timeout), Self,
+                                    proloop_ports:port_par_i(Self, Messages, Timeout)) :-
+    Receiver == port.
+
+sent_to_port(Send, Operator, Messages) :-
+    compound(Send),
+    compound_name_arguments(Send, Written, [Receiver, Messages]),
+    Receiver == port,
+    send_operator(Written, Operator).
+
+send_operator(::, ::).
+send_operator(:&, :&).
+send_operator(:<<:, :<<:).
+send_operator(:<<, :<<).
+send_operator(<<, :<<).
+
 %   port_send(+Operator, +Self, +Messages) is what `port Operator
 %   Messages` in a method body of Self compiles to, Operator one of `::`,
 %   `:&`, `:<<:` and `:<<`.  The concurrent operators make in the sender
@@ -246,14 +270,7 @@ detached_port_job(Self, Port, Device, Message,
                   async(port(Self), Message)-(proloop_ports:port_delivery(Self, Port, Device, Message))).
 
 port_messages(Self, Messages, List) :-
-    (   var(Messages)
-    ->  throw(error(instantiation_error, port(Self, Messages)))
-    ;   is_list(Messages)
-    ->  List = Messages
-    ;   Messages = [_|_]
-    ->  throw(error(type_error(list, Messages), port(Self, Messages)))
-    ;   List = [Messages]
-    ).
+    message_list(Messages, List, refused_by_port(Self)).
 
 checked_port_send(Self, Messages, List, Port, Device) :-
     not_stopped,
@@ -262,12 +279,10 @@ checked_port_send(Self, Messages, List, Port, Device) :-
     instance_connection(Self, Port, Device).
 
 callable_port_message(Self, Message) :-
-    (   var(Message)
-    ->  throw(error(instantiation_error, port(Self, Message)))
-    ;   callable(Message)
-    ->  true
-    ;   throw(error(type_error(callable, Message), port(Self, Message)))
-    ).
+    must_be_message(Message, refused_by_port(Self)).
+
+refused_by_port(Self, Formal, Culprit) :-
+    throw(error(Formal, port(Self, Culprit))).
 
 port_message(Self, Message) :-
     callable_port_message(Self, Message),

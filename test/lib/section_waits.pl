@@ -5,27 +5,28 @@
             wait_until_waiters/2        % +Section, +Count
           ]).
 :- use_module(library(proloop/critical)).
+:- use_module(eventually).
 
-%!  wait_until_held(+Section) is semidet.
+%!  wait_until_held(+Section) is det.
 %
-%   Waits up to two seconds for a thread to hold Section.
+%   Waits up to ten seconds for a thread to hold Section; raises the
+%   timeout error of eventually/2 otherwise.
 
 wait_until_held(Section) :-
-    between(1, 2000, _),
-    (   critical_queue(Section, Holder, _), Holder \== none
-    ->  !
-    ;   sleep(0.001),
-        fail
-    ).
+    eventually(held(Section), 10).
 
-%!  wait_until_waiters(+Section, +Count) is semidet.
+held(Section) :-
+    critical_queue(Section, Holder, _),
+    Holder \== none.
+
+%!  wait_until_waiters(+Section, +Count) is det.
 %
-%   Waits up to two seconds for Count requests to queue up for Section.
+%   Waits up to ten seconds for Count requests to queue up for Section;
+%   raises the timeout error of eventually/2 otherwise.
 
 wait_until_waiters(Section, Count) :-
-    between(1, 2000, _),
-    (   critical_queue(Section, _, Waiting), length(Waiting, Count)
-    ->  !
-    ;   sleep(0.001),
-        fail
-    ).
+    eventually(waiters(Section, Count), 10).
+
+waiters(Section, Count) :-
+    critical_queue(Section, _, Waiting),
+    length(Waiting, Count).
