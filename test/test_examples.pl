@@ -3,6 +3,7 @@
 */
 :- module(test_examples, []).
 :- use_module(library(plunit)).
+:- use_module(lib/allocations).
 :- use_module(library(aggregate)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
@@ -142,17 +143,6 @@ test(schedule_examples) :-
     format(string(Reported), "checked back, it gives length ~d.", [Length]),
     assertion(sub_string(Output, _, _, _, Reported)).
 
-%   chain_together(+Chain, +Allocation): the at/2 facts of the tasks of
-%   Chain follow one another in Allocation, in chain order, all on one
-%   processor.
-
-chain_together(Chain, Allocation) :-
-    findall(at(T, _), member(T, Chain), Facts),
-    append(_, Rest, Allocation),
-    append(Facts, _, Rest),
-    !,
-    Facts = [at(_, P)|_],
-    forall(member(at(_, Q), Facts), Q == P).
 
 %   The book's workflow: the allocate.pro that bestfirst/0 wrote reads
 %   back, checks against the problem of data/schedule.in and keeps every
@@ -176,7 +166,7 @@ test(book_scheduling) :-
     memberchk(chains(Chains), Info),
     assertion(Chains \== []),
     forall(member(Chain, Chains),
-           assertion(chain_together(Chain, Allocation))),
+           assertion(consecutive(Chain, Allocation))),
     format(string(Reported), "checked back against the problem, it gives length ~d.",
            [Length]),
     assertion(sub_string(Output, _, _, _, Reported)).

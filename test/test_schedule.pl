@@ -1,5 +1,6 @@
 :- module(test_schedule, []).
 :- use_module(library(plunit)).
+:- use_module(lib/allocations).
 :- use_module(library(apply)).
 :- use_module(library(csv)).
 :- use_module(library(lists)).
@@ -396,16 +397,6 @@ in_schedule_dir(Lines, Dir, Goal) :-
 read_book_file(Lines, Problem, P, Info) :-
     with_lines_file(Lines, Path, read_schedule_in(Path, Problem, P, Info)).
 
-%   consecutive(+Names, +Allocation): the at/2 facts of Names follow one
-%   another in Allocation, on one processor.
-
-consecutive(Names, Allocation) :-
-    findall(at(N, _), member(N, Names), Facts),
-    append(_, Rest, Allocation),
-    append(Facts, _, Rest),
-    !,
-    Facts = [at(_, P)|_],
-    forall(member(at(_, Q), Facts), Q == P).
 
 :- begin_tests(bestfirst).
 
