@@ -38,7 +38,50 @@ runs_and_prints(Example, Fragments) :-
     forall(member(Fragment, Fragments),
            assertion(sub_string(Output, _, _, _, Fragment))).
 
+%   readme_program(-Program, -Expected): the first program of README.md
+%   and the output the README shows for it.
+readme_program(Program, Expected) :-
+    checkout(Top),
+    directory_file_path(Top, 'README.md', Readme),
+    read_file_to_string(Readme, Text, []),
+    once(sub_string(Text, Start, _, _, "## A first program")),
+    sub_string(Text, Start, _, 0, Section),
+    fenced_block(Section, "```prolog\n", Program, Rest),
+    fenced_block(Rest, "```\n", Expected, _).
+
+fenced_block(Text, Fence, Block, Rest) :-
+    sub_string(Text, Before, FenceLength, _, Fence),
+    BlockStart is Before + FenceLength,
+    sub_string(Text, BlockStart, _, 0, After),
+    sub_string(After, BlockLength, _, _, "```"),
+    !,
+    sub_string(After, 0, BlockLength, _, Block),
+    RestStart is BlockLength + 3,
+    sub_string(After, RestStart, _, 0, Rest).
+
 :- begin_tests(examples).
+
+%   The first program of the README runs as it is printed there and
+%   prints what the README says it prints.
+test(readme_first_program) :-
+    readme_program(Program, Expected),
+    checkout(Top),
+    directory_file_path(Top, prolog, Library),
+    format(atom(LibraryAlias), 'library=~w', [Library]),
+    tmp_file_stream(text, File0, Out0),
+    close(Out0),
+    file_name_extension(File0, pl, File),
+    setup_call_cleanup(
+        ( open(File, write, Out), write(Out, Program), close(Out) ),
+        ( setup_call_cleanup(
+              process_create(path(swipl), ['-p', LibraryAlias, File],
+                             [ stdout(pipe(Output)), stderr(std), cwd(Top), process(Pid) ]),
+              read_string(Output, _, Printed),
+              close(Output)),
+          process_wait(Pid, exit(Status)) ),
+        ( delete_file(File), delete_file(File0) )),
+    assertion(Status == 0),
+    assertion(Printed == Expected).
 
 test(kinematics_tour) :-
     runs_and_prints('kinematics_tour.pl',
