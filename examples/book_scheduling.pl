@@ -17,6 +17,7 @@
 :- use_module(library(filesex)).
 :- use_module(library(lists)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/bestfirst)).
 :- use_module(library(proloop/gantt)).
 
 :- initialization(main, main).

@@ -10,6 +10,7 @@
 */
 
 :- use_module(library(proloop/kinematics)).
+:- use_module(library(proloop/kinematics_reference)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
 

@@ -15,6 +15,7 @@
 :- use_module(library(filesex)).
 :- use_module(library(lists)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/robot_time)).
 :- use_module(library(proloop/gantt)).
 
 :- initialization(main, main).

@@ -4,6 +4,7 @@
 :- use_module(library(apply)).
 :- use_module(library(random)).
 :- use_module(library(proloop/kinematics)).
+:- use_module(library(proloop/kinematics_reference)).
 
 % Tolerances: positions in mm, angles in degrees.
 near(A, B) :- abs(A - B) < 1.0e-6.

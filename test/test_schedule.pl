@@ -6,7 +6,7 @@
 :- use_module(library(lists)).
 :- use_module(library(pairs)).
 :- use_module(library(proloop/schedule)).
-:- use_module(library(proloop/bestfirst), [bestfirst_schedule/4]).
+:- use_module(library(proloop/bestfirst), [bestfirst/0, bestfirst_schedule/4]).
 :- use_module(library(proloop/gantt),
               [write_allocation/2, read_allocation/2, check_allocation/3]).
 :- use_module(library(filesex)).

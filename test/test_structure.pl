@@ -1,5 +1,5 @@
 /*  Tests of the structure of the library: the module graph of prolog/
-    has no cycle through the object system.
+    has no cycle.
 
     The graph has an edge A -> B when module A imports B (use_module/1,2,
     reexport/1,2, autoload/1,2) or names B in a qualified term M:G
@@ -31,24 +31,6 @@
    absolute_file_name(Prolog0, Prolog, [file_type(directory)]),
    retractall(library_root(_)),
    assertz(library_root(Prolog)).
-
-%   The modules that library(proloop) loads for objects and messages.
-%   Only cycles through these fail the test: the scheduling modules
-%   still have one, proloop_schedule re-exporting bestfirst/0 from
-%   proloop_bestfirst, which imports proloop_schedule.
-
-object_system_module(proloop).
-object_system_module(proloop_names).
-object_system_module(proloop_dispatch).
-object_system_module(proloop_locks).
-object_system_module(proloop_deadline).
-object_system_module(proloop_critical).
-object_system_module(proloop_mailbox).
-object_system_module(proloop_workers).
-object_system_module(proloop_objects).
-object_system_module(proloop_messages).
-object_system_module(proloop_ports).
-object_system_module(proloop_method_compiler).
 
 
                  /*******************************
@@ -244,12 +226,6 @@ print_cycles(Edges, Cycles) :-
                     ))
            )).
 
-through_object_system(Modules-_) :-
-    member(Module, Modules),
-    object_system_module(Module),
-    !.
-
-
 :- begin_tests(structure).
 
 test(graph_sees_imports_and_qualified_calls) :-
@@ -265,13 +241,12 @@ test(qualified_only_into_imported_modules, Unimported == []) :-
             ),
             Unimported).
 
-test(no_cycle_through_the_object_system) :-
+test(no_cycle_in_the_library) :-
     module_graph(Edges),
     module_cycles(Edges, Cycles),
-    include(through_object_system, Cycles, Bad),
-    (   Bad == []
+    (   Cycles == []
     ->  true
-    ;   print_cycles(Edges, Bad),
+    ;   print_cycles(Edges, Cycles),
         fail
     ).
 

@@ -10,6 +10,7 @@
             cell_events/2,              % +Cell, -Events
             cell_events/3,              % +Cell, +From, -Events
             cell_arm_state/3,           % +Cell, +Arm, -State
+            cell_arm_model/3,           % +Cell, +Arm, -Model
             cell_read_barcode/3,        % +Cell, +Reader, -Result
             cell_reader_faults/3,       % +Cell, +Reader, +Faults
             cell_workpieces/2,          % +Cell, -Workpieces
@@ -20,6 +21,7 @@
             cell_regions/2,             % +Cell, -Regions
             cell_places/2,              % +Cell, -Places
             cell_to_arm/4,              % +Cell, +Arm, +CellPoint, -ArmPoint
+            arm_to_cell/4,              % +Cell, +Arm, +ArmPoint, -CellPoint
             must_be_cell_point/1,       % @Point
             cell_svg/2,                 % +Cell, +File
             cell_timeline_svg/2,        % +Cell, +File
@@ -318,6 +320,20 @@ cell_arm_state(Cell, Arm, State) :-
     cell_arm_state_native(Id, Arm, Text),
     term_string(State, Text).
 
+%!  cell_arm_model(+Cell, +Arm, -Model) is det.
+%
+%   Model is the RV-M1 model of Arm, as rvm1_model/1 of
+%   library(proloop/rvm1_model) gives the shipped one, with the geometry
+%   and joint speeds of the arm's URDF: the figures its controller moves
+%   with, whatever rvm1_set_geometry/1 has set.
+%
+%   @error existence_error(arm, Arm)
+
+cell_arm_model(Cell, Arm, Model) :-
+    cell_id(Cell, Id),
+    must_be(atom, Arm),
+    cell_arm_model_native(Id, Arm, Model).
+
 %!  cell_read_barcode(+Cell, +Reader, -Result) is det.
 %
 %   Reads the workpiece in Reader's field of view.  Result is code(Code),
@@ -471,11 +487,53 @@ must_be_cell_point(Point) :-
 %!  cell_to_arm(+Cell, +Arm, +CellPoint, -ArmPoint) is det.
 %
 %   ArmPoint is CellPoint, a term point(X,Y,Z) in cell coordinates, in the
-%   base frame of Arm, the frame of its `MP` and `PD` commands.
+%   base frame of Arm, the frame of its `MP` and `PD` commands and of
+%   its `WH` replies: the arm's base(X,Y,Z) is its origin, turned by its
+%   yaw(Degrees) about the vertical axis.  arm_to_cell/4 is the inverse.
 %
 %   @error existence_error(arm, Arm)
+%   @error domain_error(cell_point, CellPoint) if it is not point/3 of
+%   numbers
 
 cell_to_arm(Cell, Arm, CellPoint, point(AX, AY, AZ)) :-
+    arm_frame(Cell, Arm, base(BX, BY, BZ), Yaw),
+    must_be_cell_point(CellPoint),
+    CellPoint = point(X, Y, Z),
+    DX is X - BX, DY is Y - BY,
+    Turn is -Yaw,
+    turned(Turn, DX, DY, AX, AY),
+    AZ is Z - BZ.
+
+%!  arm_to_cell(+Cell, +Arm, +ArmPoint, -CellPoint) is det.
+%
+%   CellPoint is ArmPoint, a term point(X,Y,Z) in the base frame of Arm,
+%   in cell coordinates: the inverse of cell_to_arm/4.
+%
+%   @error existence_error(arm, Arm)
+%   @error domain_error(cell_point, ArmPoint) if it is not point/3 of
+%   numbers
+
+arm_to_cell(Cell, Arm, ArmPoint, point(X, Y, Z)) :-
+    arm_frame(Cell, Arm, base(BX, BY, BZ), Yaw),
+    must_be_cell_point(ArmPoint),
+    ArmPoint = point(AX, AY, AZ),
+    turned(Yaw, AX, AY, DX, DY),
+    X is BX + DX,
+    Y is BY + DY,
+    Z is BZ + AZ.
+
+%   turned(+Degrees, +X, +Y, -TX, -TY): the point (X, Y) turned about the
+%   origin by Degrees, counter-clockwise seen from above.
+turned(Degrees, X, Y, TX, TY) :-
+    A is Degrees*pi/180,
+    TX is X*cos(A) - Y*sin(A),
+    TY is X*sin(A) + Y*cos(A).
+
+%   arm_frame(+Cell, +Arm, -Base, -Yaw): the base frame of Arm as its
+%   description gives it, the one reading of base/3 and yaw/1 (defaults
+%   the origin and 0, as the native cell reads them).
+
+arm_frame(Cell, Arm, Base, Yaw) :-
     must_be(atom, Arm),
     cell_description(Cell, Description),
     (   memberchk(arm(Arm, Options), Description)
@@ -483,14 +541,8 @@ cell_to_arm(Cell, Arm, CellPoint, point(AX, AY, AZ)) :-
     ;   existence_error(arm, Arm)
     ),
     option_or(base(BX, BY, BZ), Options, base(0, 0, 0)),
-    option(yaw(Yaw), Options, 0),
-    must_be_cell_point(CellPoint),
-    CellPoint = point(X, Y, Z),
-    A is -Yaw*pi/180,
-    DX is X - BX, DY is Y - BY,
-    AX is DX*cos(A) - DY*sin(A),
-    AY is DX*sin(A) + DY*cos(A),
-    AZ is Z - BZ.
+    Base = base(BX, BY, BZ),
+    option(yaw(Yaw), Options, 0).
 
 %!  cell_svg(+Cell, +File) is det.
 %

@@ -4,6 +4,9 @@
             rvm1_backward_batch_native/2,% +Poses, -Solutions
             rvm1_geometry_native/1,      % -Geometry
             rvm1_set_geometry_native/1,  % +Geometry
+            rvm1_model_native/1,         % -Model
+            rvm1_forward_in_native/3,    % +Geometry, +Joints, -Pose
+            rvm1_nearest_native/4,       % +Geometry, +Pose, +From, -Joints
             cell_open_native/6,          % +Lines, +Factor, +Seed, +Trace, +Log, -Id
             cell_close_native/1,         % +Id
             cell_arms_native/2,          % +Id, -Text
@@ -21,7 +24,8 @@
             cell_set_conveyor_native/3,  % +Id, +Conveyor, +Speed
             cell_conveyor_native/3,      % +Id, +Conveyor, -Speed
             cell_svg_native/3,           % +Id, +Kind, -Text
-            cell_arm_state_native/3      % +Id, +Arm, -Text
+            cell_arm_state_native/3,     % +Id, +Arm, -Text
+            cell_arm_model_native/3      % +Id, +Arm, -Model
           ]).
 
 /** <module> The native part of PROLoop
@@ -61,6 +65,26 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %
 %   Validates an rvm1_geometry/15 term and makes it the process-wide
 %   geometry; wrapped by rvm1_set_geometry/1.
+
+%!  rvm1_model_native(-Model) is det.
+%
+%   The shipped RV-M1 as an option list: geometry(rvm1_geometry/15),
+%   joint_speeds(joints/5) in degrees per second, nest(joints/5),
+%   grip_time(Seconds), top_linear_speed(MmPerSecond), speed_levels(Lo, Hi)
+%   and default_speed(Level); wrapped by rvm1_model/1.
+
+%!  rvm1_forward_in_native(+Geometry, +Joints, -Pose) is det.
+%
+%   As rvm1_forward_native/2 in the rvm1_geometry/15 term Geometry
+%   (validated) instead of the process-wide geometry; wrapped by
+%   rvm1_model_forward/3.
+
+%!  rvm1_nearest_native(+Geometry, +Pose, +From, -Joints) is semidet.
+%
+%   Joints is the solution of Pose in Geometry that needs the least turn
+%   of any joint from the joints/5 From, the one the controller chooses,
+%   or the preferred solution for From = `none`; fails if Pose is out of
+%   reach; wrapped by rvm1_model_nearest/4.
 
 %!  cell_open_native(+Lines, +Factor, +Seed, +Trace, +EventLog, -Id) is det.
 %
@@ -151,6 +175,11 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %
 %   Arm's joints, pose, gripper, error state, speed level and busy flag as
 %   term text; wrapped by cell_arm_state/3.
+
+%!  cell_arm_model_native(+Id, +Arm, -Model) is det.
+%
+%   The model of Arm as rvm1_model_native/1 gives it, with the geometry
+%   and joint speeds of the arm's URDF; wrapped by cell_arm_model/3.
 
 :- multifile user:file_search_path/2.
 :- dynamic user:file_search_path/2.

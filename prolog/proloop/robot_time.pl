@@ -7,7 +7,9 @@
 :- use_module(library(apply)).
 :- use_module(library(error)).
 :- use_module(library(lists)).
+:- use_module(library(yall)).
 :- use_module(library(option)).
+:- use_module(rvm1_model, [rvm1_model/1, rvm1_model_figure/3]).
 
 /** <module> Robot task times for scheduling
 
@@ -18,8 +20,10 @@ is the model behind such a table).
 
 The model.  A joint-interpolated move (`MO`, `MP`, `MJ`) starts and stops
 all five joints together, so the slowest joint governs it: at speed level
-9 joint i turns at most v_i degrees per second (waist 120, shoulder 72,
-elbow 109, wrist pitch 100, wrist roll 163), and the move takes
+9 joint i turns at most v_i degrees per second (those of the RV-M1 model,
+library(proloop/rvm1_model): waist 120, shoulder 72, elbow 109, wrist
+pitch 100, wrist roll 163, the figures the simulated controller moves
+with), and the move takes
 
     t = overhead + max_i |Δq_i| / (v_i * (Level + 1) / 10)
 
@@ -32,21 +36,24 @@ joints(J1, J2, J3, J4, J5) in degrees, the form the kinematics returns.
 %!  rvm1_joint_speed(?Joint, ?DegreesPerSecond) is nondet.
 %
 %   The highest speed of each RV-M1 joint (speed level 9), in degrees
-%   per second.  Joint is `waist`, `shoulder`, `elbow`, `pitch` or
-%   `roll`, in the order of the joints/5 arguments.
+%   per second, from the shipped model (rvm1_model/1).  Joint is `waist`,
+%   `shoulder`, `elbow`, `pitch` or `roll`, in the order of the joints/5
+%   arguments.
 
-rvm1_joint_speed(waist, 120).
-rvm1_joint_speed(shoulder, 72).
-rvm1_joint_speed(elbow, 109).
-rvm1_joint_speed(pitch, 100).
-rvm1_joint_speed(roll, 163).
+rvm1_joint_speed(Joint, Speed) :-
+    rvm1_model(Model),
+    rvm1_model_figure(Model, joint_speeds, Speeds),
+    nth1(Index, [waist, shoulder, elbow, pitch, roll], Joint),
+    arg(Index, Speeds, Speed).
 
 %!  motion_time(+From, +To, -Seconds, +Options) is det.
 %
 %   Seconds is the estimated time of a joint-interpolated move from joint
 %   vector From to To (see the module header for the model).  Options
-%   are speed(Level) with Level in 0..9 (default 9) and
-%   overhead(Seconds) (default 0.2).  A move that changes no joint takes
+%   are speed(Level) with Level in 0..9 (default 9), overhead(Seconds)
+%   (default 0.2) and joint_speeds(joints(V1,...,V5)), the top speeds of
+%   another arm (default those of rvm1_joint_speed/2; an arm of a cell
+%   has those of cell_arm_model/3).  A move that changes no joint takes
 %   no time.  Joint angles and the overhead are finite numbers: NaN or
 %   an infinity raises domain_error(finite_float, Value).
 
@@ -54,12 +61,18 @@ motion_time(From, To, Seconds, Options) :-
     joint_list(From, Fs),
     joint_list(To, Ts),
     must_be(list, Options),
-    option(speed(Level), Options, 9),
-    must_be(between(0, 9), Level),
+    rvm1_model(Model),
+    rvm1_model_figure(Model, speed_levels, Lowest-Highest),
+    option(speed(Level), Options, Highest),
+    must_be(between(Lowest, Highest), Level),
     option(overhead(Overhead), Options, 0.2),
     nonneg_number(Overhead),
-    Scale is (Level + 1) / 10,
-    findall(V, rvm1_joint_speed(_, V), Speeds),
+    Scale is (Level + 1) / (Highest + 1),
+    (   option(joint_speeds(SpeedTerm), Options)
+    ->  joint_speeds(SpeedTerm)
+    ;   rvm1_model_figure(Model, joint_speeds, SpeedTerm)
+    ),
+    SpeedTerm =.. [_|Speeds],
     foldl(joint_time(Scale), Fs, Ts, Speeds, 0.0, Slowest),
     (   Slowest =:= 0
     ->  Seconds = 0.0
@@ -68,6 +81,13 @@ motion_time(From, To, Seconds, Options) :-
 
 joint_time(Scale, F, T, V, M0, M) :-
     M is max(M0, abs(T - F) / (V * Scale)).
+
+joint_speeds(Speeds) :-
+    joint_list(Speeds, List),
+    (   maplist([V]>>(V > 0), List)
+    ->  true
+    ;   domain_error(joint_speeds, Speeds)
+    ).
 
 joint_list(Joints, List) :-
     must_be(nonvar, Joints),

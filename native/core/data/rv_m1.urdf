@@ -2,7 +2,8 @@
 <!-- Mitsubishi Movemaster EX RV-M1 for the PROLoop simulated cell.
 
      Lengths in metres, angles in radians (URDF units). The kinematic figures
-     match the defaults of the closed-form transformation: shoulder axis 0.300 m
+     and joint speeds are those of the shipped model in native/core/src/rvm1.rs
+     (a test there checks that the two agree): shoulder axis 0.300 m
      above the base plate, upper arm 0.250 m, forearm 0.160 m, wrist pitch axis
      to hand flange 0.072 m, standard hand 0.107 m (to the tool centre point,
      link "tcp"). Joint limits are Mitsubishi's published ranges; velocity is

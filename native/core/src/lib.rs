@@ -1,9 +1,11 @@
 //! PROLoop's native core: plain Rust with no FFI.
 //!
 //! Everything here is usable and tested without SWI-Prolog: the RV-M1
-//! kinematics and the simulated working cell. The foreign library in
+//! kinematics, the arm's figures (`rvm1`) and the simulated working
+//! cell. The foreign library in
 //! `native/prolog` reads Prolog terms into these types, keeps the open
 //! cells by handle, and maps errors to ISO error terms.
 
 pub mod cell;
 pub mod kinematics;
+pub mod rvm1;

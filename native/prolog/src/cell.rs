@@ -332,6 +332,17 @@ predicates! {
         })?;
         text_term.unify(state.as_str())
     }
+
+    /// cell_arm_model_native(+Id, +Arm, -Model): the RV-M1 model of an arm,
+    /// its geometry and joint speeds from its URDF, as rvm1_model_native/1.
+    semidet fn cell_arm_model_native(context, id_term, arm_term, model_term) {
+        let arm = atom_name(arm_term)?;
+        let model = with_cell(context, id_term, arm_term, |cell| {
+            let index = cell.arm_index(&arm)?;
+            cell.arm_model(index).ok_or_else(|| CellError::UnknownDevice { kind: "arm", name: arm.clone() })
+        })?;
+        crate::rvm1::unify_model(context, model_term, &model)
+    }
 }
 
 pub fn register() {
@@ -353,4 +364,5 @@ pub fn register() {
     register_cell_conveyor_native();
     register_cell_svg_native();
     register_cell_arm_state_native();
+    register_cell_arm_model_native();
 }

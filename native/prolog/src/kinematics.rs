@@ -10,26 +10,12 @@ use proloop_core::kinematics::{backward, backward_batch, forward, Geometry, Join
 use std::sync::RwLock;
 use swipl::prelude::*;
 
-static GEOMETRY: RwLock<Geometry> = RwLock::new(DEFAULT_GEOMETRY);
+/// Starts as the shipped RV-M1 (`proloop_core::rvm1`).
+static GEOMETRY: RwLock<Geometry> = RwLock::new(Geometry::RV_M1);
 
-const DEFAULT_GEOMETRY: Geometry = Geometry {
-    shoulder_height: 300.0,
-    upper_arm: 250.0,
-    forearm: 160.0,
-    wrist_to_flange: 72.0,
-    tool_length: 107.0,
-    limits: [
-        JointRange::new(-150.0, 150.0),
-        JointRange::new(-30.0, 100.0),
-        JointRange::new(-110.0, 0.0),
-        JointRange::new(-90.0, 90.0),
-        JointRange::new(-180.0, 180.0),
-    ],
-};
-
-static JOINTS: KnownFunctor = KnownFunctor::new("joints", 5);
-static POSE: KnownFunctor = KnownFunctor::new("pose", 5);
-static GEOMETRY_TERM: KnownFunctor = KnownFunctor::new("rvm1_geometry", 15);
+pub(crate) static JOINTS: KnownFunctor = KnownFunctor::new("joints", 5);
+pub(crate) static POSE: KnownFunctor = KnownFunctor::new("pose", 5);
+pub(crate) static GEOMETRY_TERM: KnownFunctor = KnownFunctor::new("rvm1_geometry", 15);
 static UNREACHABLE: KnownAtom = KnownAtom::new("unreachable");
 
 fn current_geometry() -> Geometry {
@@ -38,16 +24,16 @@ fn current_geometry() -> Geometry {
     *GEOMETRY.read().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-fn pose_from(values: [f64; 5]) -> Pose {
+pub(crate) fn pose_from(values: [f64; 5]) -> Pose {
     let [x, y, z, pitch, roll] = values;
     Pose::new(x, y, z, pitch, roll)
 }
 
-fn pose_values(pose: &Pose) -> [f64; 5] {
+pub(crate) fn pose_values(pose: &Pose) -> [f64; 5] {
     [pose.x, pose.y, pose.z, pose.pitch, pose.roll]
 }
 
-fn geometry_values(geometry: &Geometry) -> [f64; 15] {
+pub(crate) fn geometry_values(geometry: &Geometry) -> [f64; 15] {
     let mut values = [0.0; 15];
     values[..5].copy_from_slice(&[
         geometry.shoulder_height,
@@ -61,6 +47,19 @@ fn geometry_values(geometry: &Geometry) -> [f64; 15] {
         values[6 + 2 * index] = range.upper;
     }
     values
+}
+
+/// Reads and validates an `rvm1_geometry/15` term.
+pub(crate) fn read_geometry<C: QueryableContextType>(context: &Context<C>, term: &Term) -> PrologResult<Geometry> {
+    let scratch = Scratch::<15>::new();
+    let geometry = match scratch.read_numbers(term.term_ptr(), &GEOMETRY_TERM, "rvm1_geometry") {
+        Ok(values) => geometry_from(values),
+        Err(fault) => return raise(context, fault),
+    };
+    match geometry.validate() {
+        Ok(()) => Ok(geometry),
+        Err(reason) => raise_domain_message(context, "rvm1_geometry", term, &reason.to_string()),
+    }
 }
 
 fn geometry_from(values: [f64; 15]) -> Geometry {
@@ -78,7 +77,7 @@ fn geometry_from(values: [f64; 15]) -> Geometry {
     }
 }
 
-fn unify_result<C: QueryableContextType>(context: &Context<C>, ok: bool) -> PrologResult<()> {
+pub(crate) fn unify_result<C: QueryableContextType>(context: &Context<C>, ok: bool) -> PrologResult<()> {
     if ok {
         Ok(())
     } else if context.has_exception() {
@@ -136,14 +135,7 @@ predicates! {
     }
 
     semidet fn rvm1_set_geometry_native(context, geometry_term) {
-        let scratch = Scratch::<15>::new();
-        let geometry = match scratch.read_numbers(geometry_term.term_ptr(), &GEOMETRY_TERM, "rvm1_geometry") {
-            Ok(values) => geometry_from(values),
-            Err(fault) => return raise(context, fault),
-        };
-        if let Err(reason) = geometry.validate() {
-            return raise_domain_message(context, "rvm1_geometry", &geometry_term, &reason.to_string());
-        }
+        let geometry = read_geometry(context, geometry_term)?;
         *GEOMETRY.write().unwrap_or_else(|poisoned| poisoned.into_inner()) = geometry;
         Ok(())
     }
@@ -160,11 +152,6 @@ pub fn register() {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn static_default_matches_the_core_default() {
-        assert_eq!(DEFAULT_GEOMETRY, Geometry::default());
-    }
 
     #[test]
     fn geometry_survives_the_flat_term_layout() {

@@ -9,11 +9,13 @@
 mod cell;
 mod cell_text;
 mod kinematics;
+mod rvm1;
 mod terms;
 
 /// Entry point called by SWI-Prolog when the library is loaded.
 #[no_mangle]
 pub extern "C" fn install() {
     kinematics::register();
+    rvm1::register();
     cell::register();
 }

@@ -6,14 +6,14 @@
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
-:- use_module(library(option)).
-:- use_module(library(pairs)).
 :- use_module(library(proloop/postprocessor)).
-:- use_module(library(proloop/kinematics), [rvm1_backward_all/2, rvm1_forward/2]).
+:- use_module(library(proloop/rvm1_model), [rvm1_model_figure/3, rvm1_model_forward/3,
+                                             rvm1_model_nearest/4]).
 :- use_module(library(proloop/robot_time), [motion_time/4]).
 :- use_module(library(proloop/deadline), [default_timeout/1, deadline/2, remaining/2]).
-:- use_module(library(proloop/cell), [cell_description/2, cell_regions/2,
-                                      cell_places/2, cell_to_arm/4,
+:- use_module(library(proloop/cell), [cell_regions/2,
+                                      cell_places/2, cell_to_arm/4, arm_to_cell/4,
+                                      cell_arm_model/3,
                                       cell_attach/1, cell_detach/1, cell_arm_state/3,
                                       cell_time/2, cell_wait/2, must_be_cell_point/1]).
 
@@ -361,7 +361,10 @@ method(perform(Jobs, Board)) :-
 %   down and up, above To, down and up, back to `rest`, and three
 %   gripper actions.  Each motion is timed as library(proloop/robot_time)
 %   does, with no acceleration overhead (the simulated controller has
-%   none) and straight lines no faster than the flange's top speed.
+%   none) and straight lines no faster than the flange's top speed.  The
+%   joints, joint speeds, top speed and grip time are those of the arm's
+%   model (cell_arm_model/3), the figures its controller moves with,
+%   whatever rvm1_set_geometry/1 has set.
 %   Raises domain_error(reachable_point, Point) for a point out of reach.
 method(estimate(transfer(From, To), Seconds)) :-
     must_be_cell_point(From),
@@ -375,29 +378,31 @@ method(estimate(transfer(From, To), Seconds)) :-
     above(From, Approach, AboveFrom),
     above(To, Approach, AboveTo),
     get_val(speed, Speed),
-    self :: point_joints(Rest, none, Joints0),
-    foldl(leg_time(self, Speed),
+    self :: arm_view(View),
+    view_point_joints(View, Rest, none, Joints0),
+    foldl(leg_time(View, Speed),
           [ joint-AboveFrom, straight-From, straight-AboveFrom,
             joint-AboveTo, straight-To, straight-AboveTo, joint-Rest ],
           Rest-Joints0-0.0, _-_-Moving),
-    grip_time(Grip),
+    View = view(_, _, Model, _, _),
+    rvm1_model_figure(Model, grip_time, Grip),
     Seconds is Moving + 3 * Grip.
 
 %   point_joints(+Point, +Previous, -Joints): the joints that put the tool
 %   at cell point Point pointing down, the solution nearest Previous (as
 %   the controller chooses) or the preferred one for Previous = none.
 method(point_joints(Point, Previous, Joints)) :-
+    self :: arm_view(View),
+    view_point_joints(View, Point, Previous, Joints).
+
+%   arm_view(-View): view(Cell, Arm, Model, Pitch, Roll), what the
+%   estimates need to know of the arm: its cell, its model and the tool
+%   direction for cell points.
+method(arm_view(view(Cell, Arm, Model, Pitch, Roll))) :-
     arm_of(self, Cell, Arm),
-    cell_to_arm(Cell, Arm, Point, point(X, Y, Z)),
+    cell_arm_model(Cell, Arm, Model),
     get_val(pitch, Pitch),
-    get_val(roll, Roll),
-    rvm1_backward_all(pose(X, Y, Z, Pitch, Roll), Solutions),
-    (   Solutions == []
-    ->  domain_error(reachable_point, Point)
-    ;   Previous == none
-    ->  Solutions = [Joints|_]
-    ;   nearest_joints(Previous, Solutions, Joints)
-    ).
+    get_val(roll, Roll).
 
 method(define(N, Target)) :-
     self :: target_pose(Target, Pose, CellPoint),
@@ -412,7 +417,10 @@ method(define(N, Target)) :-
 %   The nest's tool point is fixed by the controller's nest joints.
 method(nest) :-
     arm_of(self, Cell, Arm),
-    arm_to_cell(Cell, Arm, point(160, 0, 371), Nest),
+    cell_arm_model(Cell, Arm, Model),
+    rvm1_model_figure(Model, nest, Joints),
+    rvm1_model_forward(Model, Joints, pose(X, Y, Z, _, _)),
+    arm_to_cell(Cell, Arm, point(X, Y, Z), Nest),
     self :: through_regions(Nest, nest).
 
 method(move(Target)) :-
@@ -497,19 +505,20 @@ method(through_regions(Target, Instruction)) :-
 %   on its way to the cell point Target, as a polyline in cell
 %   coordinates.  A joint-interpolated motion to a pose or the nest turns
 %   all joints evenly, as the controller does, so its path is sampled
-%   from the joint path; other motions go straight.
+%   from the joint path (in the arm's model); other motions go straight.
 method(motion_path(Target, Instruction, Path)) :-
     arm_of(self, Cell, Arm),
-    (   joint_motion_end(Instruction, End),
+    cell_arm_model(Cell, Arm, Model),
+    (   joint_motion_end(Instruction, Model, End),
         cell_arm_state(Cell, Arm, State),
         memberchk(joints(A1, A2, A3, A4, A5), State),
-        end_joints(End, joints(A1, A2, A3, A4, A5), Joints1)
+        end_joints(End, Model, joints(A1, A2, A3, A4, A5), Joints1)
     ->  Samples = 16,
         findall(Point,
                 ( between(0, Samples, K),
                   S is K / Samples,
                   interpolate_joints(joints(A1, A2, A3, A4, A5), Joints1, S, Joints),
-                  rvm1_forward(Joints, pose(X, Y, Z, _, _)),
+                  rvm1_model_forward(Model, Joints, pose(X, Y, Z, _, _)),
                   arm_to_cell(Cell, Arm, point(X, Y, Z), Point) ),
                 Path)
     ;   self :: position(Start),
@@ -585,27 +594,35 @@ board_intact(Board) :-
     ;   true
     ).
 
-leg_time(Robot, Speed, Kind-Point, From-Joints0-T0, Point-Joints-T) :-
-    Robot :: point_joints(Point, Joints0, Joints),
-    motion_time(Joints0, Joints, Turn, [speed(Speed), overhead(0)]),
+%   view_point_joints(+View, +Point, +Previous, -Joints): the joints of
+%   the arm of View (see arm_view/1) that put the tool at cell point Point,
+%   the solution nearest Previous or the preferred one for Previous = none.
+view_point_joints(view(Cell, Arm, Model, Pitch, Roll), Point, Previous, Joints) :-
+    cell_to_arm(Cell, Arm, Point, point(X, Y, Z)),
+    (   rvm1_model_nearest(Model, pose(X, Y, Z, Pitch, Roll), Previous, Joints0)
+    ->  Joints = Joints0
+    ;   domain_error(reachable_point, Point)
+    ).
+
+%   A leg at speed level Speed: joint-interpolated as robot_time times it
+%   with the arm's joint speeds, a straight line no faster than the
+%   model's top linear speed at that level.
+leg_time(View, Speed, Kind-Point, From-Joints0-T0, Point-Joints-T) :-
+    view_point_joints(View, Point, Joints0, Joints),
+    View = view(_, _, Model, _, _),
+    rvm1_model_figure(Model, joint_speeds, Speeds),
+    motion_time(Joints0, Joints, Turn, [speed(Speed), overhead(0), joint_speeds(Speeds)]),
     (   Kind == straight
     ->  distance(From, Point, Length),
-        top_linear_speed(Top),
-        Leg is max(Turn, Length / (Top * (Speed + 1) / 10))
+        rvm1_model_figure(Model, top_linear_speed, Top),
+        rvm1_model_figure(Model, speed_levels, _-Highest),
+        Leg is max(Turn, Length / (Top * (Speed + 1) / (Highest + 1)))
     ;   Leg = Turn
     ),
     T is T0 + Leg.
 
-%   The controller's top straight-line speed (mm/s, speed level 9) and
-%   the time of opening or closing the gripper (s).
-top_linear_speed(1000).
-grip_time(0.3).
-
 distance(point(X1, Y1, Z1), point(X2, Y2, Z2), D) :-
     D is sqrt((X2-X1)**2 + (Y2-Y1)**2 + (Z2-Z1)**2).
-
-joint_distance(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), D) :-
-    D is max(max(max(abs(A1-B1), abs(A2-B2)), max(abs(A3-B3), abs(A4-B4))), abs(A5-B5)).
 
 %   drive_cell(+Robot, -Attached): attaches the calling thread to the cell
 %   of Robot's arm unless it drives that cell already; Attached is the
@@ -632,19 +649,6 @@ arm_of(Self, Cell, Arm) :-
     ;   throw(error(domain_error(rvm1_device, Device), Self))
     ).
 
-arm_to_cell(Cell, Arm, point(AX, AY, AZ), point(X, Y, Z)) :-
-    cell_description(Cell, Description),
-    memberchk(arm(Arm, Options), Description),
-    (   memberchk(base(BX, BY, BZ), Options)
-    ->  true
-    ;   BX = 0, BY = 0, BZ = 0
-    ),
-    option(yaw(Yaw), Options, 0),
-    A is Yaw*pi/180,
-    X is BX + AX*cos(A) - AY*sin(A),
-    Y is BY + AX*sin(A) + AY*cos(A),
-    Z is BZ + AZ.
-
 %   The critical sections of a cell are those of its regions, declared
 %   under the regions' names: robots in the same cell meet in them.
 cell_sections(Cell, Regions) :-
@@ -665,20 +669,17 @@ between_bounds(V, A, B) :-
     V >= min(A, B),
     V =< max(A, B).
 
-joint_motion_end(move(pose(X, Y, Z, P, R)), pose(X, Y, Z, P, R)).
-joint_motion_end(nest, joints(0, 90, -90, -90, 0)).
+%   joint_motion_end(+Instruction, +Model, -End): where a
+%   joint-interpolated motion ends, a pose or the joints of the nest.
+joint_motion_end(move(pose(X, Y, Z, P, R)), _, pose(X, Y, Z, P, R)).
+joint_motion_end(nest, Model, Nest) :-
+    rvm1_model_figure(Model, nest, Nest).
 
-end_joints(joints(J1, J2, J3, J4, J5), _, joints(J1, J2, J3, J4, J5)).
-end_joints(pose(X, Y, Z, P, R), From, Joints) :-
-    rvm1_backward_all(pose(X, Y, Z, P, R), Solutions),
-    Solutions \== [],
-    nearest_joints(From, Solutions, Joints).
-
-%   The solution that needs the least turn of any joint from From, the
-%   one the controller chooses.
-nearest_joints(From, Solutions, Joints) :-
-    map_list_to_pairs(joint_distance(From), Solutions, Keyed),
-    keysort(Keyed, [_-Joints|_]).
+%   end_joints(+End, +Model, +From, -Joints): the joints at End, for a
+%   pose the solution the controller chooses from From.
+end_joints(joints(J1, J2, J3, J4, J5), _, _, joints(J1, J2, J3, J4, J5)).
+end_joints(pose(X, Y, Z, P, R), Model, From, Joints) :-
+    rvm1_model_nearest(Model, pose(X, Y, Z, P, R), From, Joints).
 
 interpolate_joints(joints(A1, A2, A3, A4, A5), joints(B1, B2, B3, B4, B5), S,
                    joints(C1, C2, C3, C4, C5)) :-

@@ -161,6 +161,19 @@ fn check_origin(what: &str, origin: &urdf_rs::Pose) -> Result<(), ModelError> {
     check_figures(&format!("{what} origin rpy"), &origin.rpy.0, 4.0 * std::f64::consts::PI)
 }
 
+/// Radians (or radians per second) of a URDF in degrees, rounded to a
+/// nanodegree: the URDF's decimal radians of 150° are 150.00000000000003°,
+/// and the shipped model must read as the figures of [`crate::rvm1`].
+fn degrees(radians: f64) -> f64 {
+    let degrees = radians.to_degrees();
+    let rounded = (degrees * 1e9).round() / 1e9;
+    if rounded.is_finite() {
+        rounded
+    } else {
+        degrees
+    }
+}
+
 fn pose_from_urdf(origin: &urdf_rs::Pose) -> Pose {
     let [x, y, z] = origin.xyz.0.map(|v| (v * METRE) as f32);
     let [roll, pitch, yaw] = origin.rpy.0.map(|v| v as f32);
@@ -275,13 +288,13 @@ impl ArmModel {
             if axis.length() < 1e-6 {
                 return Err(ModelError(format!("joint {name:?} has no axis")));
             }
-            let (lower, upper) = (joint.limit.lower.to_degrees(), joint.limit.upper.to_degrees());
+            let (lower, upper) = (degrees(joint.limit.lower), degrees(joint.limit.upper));
             if !(-360.0 <= lower && lower <= upper && upper <= 360.0) {
                 return Err(ModelError(format!(
                     "joint {name:?} needs limits -2pi <= lower <= upper <= 2pi"
                 )));
             }
-            let speed = joint.limit.velocity.to_degrees();
+            let speed = degrees(joint.limit.velocity);
             let (slowest, fastest) = JOINT_SPEED_RANGE;
             if !(slowest <= speed && speed <= fastest) {
                 return Err(ModelError(format!(
@@ -339,6 +352,14 @@ impl ArmModel {
         self.joints.map(|j| j.speed)
     }
 
+    /// The figures of [`crate::rvm1::Model`] this arm has.
+    pub fn model(&self) -> crate::rvm1::Model {
+        crate::rvm1::Model {
+            geometry: self.geometry(),
+            joint_speeds: self.speeds(),
+        }
+    }
+
     /// The pose of every link (base first) and of the tool centre point for
     /// joint angles in degrees, given the pose of the base.
     pub fn link_poses(&self, base: Pose, angles: &[f64; 5]) -> (Vec<Pose>, Pose) {
@@ -358,22 +379,6 @@ impl ArmModel {
 mod tests {
     use super::*;
     use crate::kinematics::{forward, Joints};
-
-    #[test]
-    fn shipped_model_matches_the_default_geometry() {
-        let model = ArmModel::rv_m1().unwrap();
-        let geometry = model.geometry();
-        let default = Geometry::default();
-        assert_eq!(geometry.shoulder_height, default.shoulder_height);
-        assert_eq!(geometry.upper_arm, default.upper_arm);
-        assert_eq!(geometry.forearm, default.forearm);
-        assert_eq!(geometry.wrist_to_flange, default.wrist_to_flange);
-        assert_eq!(geometry.tool_length, default.tool_length);
-        for (a, b) in geometry.limits.iter().zip(default.limits.iter()) {
-            assert!((a.lower - b.lower).abs() < 1e-9 && (a.upper - b.upper).abs() < 1e-9);
-        }
-        assert!((model.speeds()[1] - 72.0).abs() < 1e-9);
-    }
 
     #[test]
     fn chain_tool_point_agrees_with_the_forward_transformation() {

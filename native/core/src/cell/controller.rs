@@ -9,17 +9,10 @@
 //! and `WH` and ignores everything else, as the real one does until reset.
 
 use super::command::{parse, Command, Grip};
-use super::trajectory::{nearest_solution, speed_factor, Trajectory};
-use crate::kinematics::{forward, Geometry, Joints, Pose};
+use super::trajectory::Trajectory;
+use crate::kinematics::{forward, nearest_solution, Geometry, Joints, Pose};
+use crate::rvm1::{speed_factor, Model, DEFAULT_SPEED, NEST_JOINTS as NEST};
 use std::collections::BTreeMap;
-
-/// Joint angles after `NT` and `OG`: upper arm up, forearm level, hand
-/// pointing down, which keeps the arm clear of its neighbours.
-pub const NEST: [f64; 5] = [0.0, 90.0, -90.0, -90.0, 0.0];
-/// Seconds the gripper takes to open or close.
-pub const GRIP_TIME: f64 = 0.3;
-/// Speed level after power-on.
-pub const DEFAULT_SPEED: u8 = 4;
 
 pub const NO_ERROR: u8 = 0;
 pub const HARDWARE_ERROR: u8 = 1;
@@ -35,7 +28,7 @@ pub enum Action {
         trajectory: Trajectory,
         grip_after: Option<Grip>,
     },
-    /// Open or close the gripper (takes [`GRIP_TIME`]).
+    /// Open or close the gripper (takes [`crate::rvm1::GRIP_TIME`]).
     Grip(Grip),
     /// Let the given number of seconds pass.
     Wait(f64),
@@ -93,11 +86,12 @@ pub fn where_reply(pose: &Pose) -> String {
 }
 
 impl Controller {
-    /// A nested arm with the gripper open and no positions defined.
-    pub fn new(geometry: Geometry, speeds: [f64; 5]) -> Self {
+    /// A nested arm of the given model with the gripper open and no
+    /// positions defined.
+    pub fn new(model: Model) -> Self {
         Controller {
-            geometry,
-            speeds,
+            geometry: model.geometry,
+            speeds: model.joint_speeds,
             joints: NEST,
             registers: BTreeMap::new(),
             speed: DEFAULT_SPEED,
@@ -108,6 +102,14 @@ impl Controller {
 
     pub fn joints(&self) -> [f64; 5] {
         self.joints
+    }
+
+    /// The arm's geometry and joint speeds, as its URDF gave them.
+    pub fn model(&self) -> Model {
+        Model {
+            geometry: self.geometry,
+            joint_speeds: self.speeds,
+        }
     }
 
     /// Where the cell has driven the arm so far.
@@ -238,7 +240,7 @@ mod tests {
     use super::*;
 
     fn controller() -> Controller {
-        Controller::new(Geometry::default(), [120.0, 72.0, 109.0, 100.0, 163.0])
+        Controller::new(Model::SHIPPED)
     }
 
     /// Executes `text` and plays its motion to the end at once.

@@ -126,7 +126,7 @@ impl Activity {
         self.start
             + match &self.work {
                 Work::Move { trajectory, .. } => trajectory.duration(),
-                Work::Grip(_) => controller::GRIP_TIME,
+                Work::Grip(_) => crate::rvm1::GRIP_TIME,
                 Work::Wait(seconds) => *seconds,
             }
     }
@@ -192,7 +192,7 @@ impl Cell {
             .zip(&models)
             .map(|(spec, model)| Arm {
                 name: spec.name.clone(),
-                controller: Controller::new(model.geometry(), model.speeds()),
+                controller: Controller::new(model.model()),
                 activity: None,
                 path: Vec::new(),
             })
@@ -252,6 +252,11 @@ impl Cell {
 
     pub fn controller(&self, arm: usize) -> Option<&Controller> {
         self.arms.get(arm).map(|a| &a.controller)
+    }
+
+    /// The geometry and joint speeds of an arm, from its URDF.
+    pub fn arm_model(&self, arm: usize) -> Option<crate::rvm1::Model> {
+        self.controller(arm).map(Controller::model)
     }
 
     /// The latest events, oldest first: at least the last

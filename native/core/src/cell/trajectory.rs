@@ -1,12 +1,11 @@
 //! Arm motions as joint-space trajectories: waypoints with their times,
 //! linear in between, so that the arm is exactly at the target at the end.
 
-use crate::kinematics::{backward, forward, normalize_degrees, Geometry, Joints, Pose};
+use crate::kinematics::{forward, largest_turn, nearest_solution, normalize_degrees, Geometry, Joints, Pose};
+use crate::rvm1::TOP_LINEAR_SPEED;
 
 /// Straight lines are sampled at least this densely (mm).
 const STRAIGHT_LINE_STEP: f64 = 5.0;
-/// The wrist flange's top speed at speed level 9 (mm/s).
-const TOP_LINEAR_SPEED: f64 = 1000.0;
 /// A straight line whose next sample needs a joint to turn further than
 /// this (degrees) passes a singularity or a joint limit: the real controller
 /// stops there, so the whole move is refused.
@@ -16,11 +15,6 @@ const MAX_JOINT_STEP: f64 = 20.0;
 pub struct Trajectory {
     /// (seconds from the start, joint angles), times increasing, first at 0.
     waypoints: Vec<(f64, [f64; 5])>,
-}
-
-/// The fraction of the joints' top speeds at a speed level 0..9.
-pub fn speed_factor(level: u8) -> f64 {
-    (f64::from(level.min(9)) + 1.0) / 10.0
 }
 
 fn segment_time(from: &[f64; 5], to: &[f64; 5], speeds: &[f64; 5], factor: f64) -> f64 {
@@ -72,7 +66,7 @@ impl Trajectory {
                 start.roll + s * roll_turn,
             );
             let joints = nearest_solution(geometry, &sample, &previous)?;
-            if max_difference(&joints, &previous) > MAX_JOINT_STEP {
+            if largest_turn(&joints, &previous) > MAX_JOINT_STEP {
                 return None;
             }
             let linear = length / f64::from(segments) / (TOP_LINEAR_SPEED * factor);
@@ -111,25 +105,10 @@ impl Trajectory {
     }
 }
 
-fn max_difference(a: &[f64; 5], b: &[f64; 5]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
-}
-
-/// The solution of `pose` that needs the least turn of any joint from `from`.
-pub fn nearest_solution(geometry: &Geometry, pose: &Pose, from: &[f64; 5]) -> Option<[f64; 5]> {
-    let solutions = backward(geometry, pose);
-    solutions
-        .as_slice()
-        .iter()
-        .map(|joints| joints.0)
-        .min_by(|a, b| max_difference(a, from).total_cmp(&max_difference(b, from)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const SPEEDS: [f64; 5] = [120.0, 72.0, 109.0, 100.0, 163.0];
+    use crate::rvm1::{speed_factor, JOINT_SPEEDS as SPEEDS};
 
     fn distance(a: &Pose, b: &Pose) -> f64 {
         ((a.x - b.x).powi(2) + (a.y - b.y).powi(2) + (a.z - b.z).powi(2)).sqrt()

@@ -317,7 +317,7 @@ impl World {
 
     fn add_arm(&mut self, name: &str, base: Pose, model: ArmModel) {
         let arm = self.arms.len();
-        let (poses, tool) = model.link_poses(base, &super::controller::NEST);
+        let (poses, tool) = model.link_poses(base, &crate::rvm1::NEST_JOINTS);
         let mut links = Vec::new();
         let mut colliders = Vec::new();
         for (index, (link, pose)) in model.links.iter().zip(&poses).enumerate() {
@@ -677,10 +677,10 @@ mod tests {
         run(&mut w, 0.5);
         let controller_geometry = crate::kinematics::Geometry::default();
         let above = crate::kinematics::Pose::new(250.0, 0.0, 115.0, -90.0, 0.0);
-        let joints = super::super::trajectory::nearest_solution(&controller_geometry, &above, &[0.0; 5]).unwrap();
+        let joints = crate::kinematics::nearest_solution(&controller_geometry, &above, &[0.0; 5]).unwrap();
         w.set_arm(0, &joints);
         assert_eq!(w.grip(0), Some(0));
-        let lifted = super::super::trajectory::nearest_solution(
+        let lifted = crate::kinematics::nearest_solution(
             &controller_geometry,
             &crate::kinematics::Pose::new(250.0, 0.0, 215.0, -90.0, 0.0),
             &joints,

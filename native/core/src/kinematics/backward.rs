@@ -168,6 +168,22 @@ pub fn backward_batch(geometry: &Geometry, poses: &[Pose]) -> Vec<Option<Joints>
     results
 }
 
+/// The largest turn of any one joint between two joint vectors (degrees).
+pub fn largest_turn(a: &[f64; 5], b: &[f64; 5]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// The solution of `pose` that needs the least turn of any joint from
+/// `from` ([`largest_turn`]), the first of equals in the order of
+/// [`backward`]: the one the controller chooses. `None` if unreachable.
+pub fn nearest_solution(geometry: &Geometry, pose: &Pose, from: &[f64; 5]) -> Option<[f64; 5]> {
+    backward(geometry, pose)
+        .as_slice()
+        .iter()
+        .map(|joints| joints.0)
+        .min_by(|a, b| largest_turn(a, from).total_cmp(&largest_turn(b, from)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::forward;
@@ -311,5 +327,21 @@ mod tests {
                 assert_eq!(*result, backward(&geometry, pose).preferred());
             }
         }
+    }
+
+    #[test]
+    fn nearest_solution_is_the_least_turn_away_and_first_of_equals() {
+        let mut geometry = Geometry::default();
+        geometry.limits[2].upper = 110.0;
+        geometry.limits[3] = super::super::JointRange::new(-180.0, 180.0);
+        let pose = forward(&geometry, &Joints([10.0, 30.0, -60.0, -20.0, 0.0]));
+        let solutions = backward(&geometry, &pose);
+        let [up, down] = [solutions.as_slice()[0].0, solutions.as_slice()[1].0];
+        assert_eq!(nearest_solution(&geometry, &pose, &up), Some(up));
+        assert_eq!(nearest_solution(&geometry, &pose, &down), Some(down));
+        let between = [0.0, 0.0, 0.0, 0.0, 1000.0]; // the roll decides: a tie
+        assert_eq!(nearest_solution(&geometry, &pose, &between), Some(up));
+        let unreachable = Pose::new(5000.0, 0.0, 0.0, 0.0, 0.0);
+        assert_eq!(nearest_solution(&geometry, &unreachable, &up), None);
     }
 }

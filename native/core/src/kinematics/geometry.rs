@@ -45,28 +45,36 @@ pub struct Geometry {
     pub limits: [JointRange; 5],
 }
 
-impl Default for Geometry {
+impl Geometry {
     /// The RV-M1 as Mitsubishi publishes it: upper arm 250 mm, forearm 160 mm;
     /// waist 300° (±150°), shoulder 130° (−30°..+100° from the horizontal),
     /// elbow 110° (−110°..0° relative to the upper arm), wrist pitch ±90°,
     /// wrist roll ±180°. The shoulder height (300 mm), wrist-to-flange
     /// distance (72 mm) and standard hand length (107 mm) are the commonly
     /// quoted approximate figures; measure your arm and override them.
+    ///
+    /// This is the one copy of these figures: the foreign library and the
+    /// Prolog library read it (see [`crate::rvm1`]).
+    pub const RV_M1: Geometry = Geometry {
+        shoulder_height: 300.0,
+        upper_arm: 250.0,
+        forearm: 160.0,
+        wrist_to_flange: 72.0,
+        tool_length: 107.0,
+        limits: [
+            JointRange::new(-150.0, 150.0),
+            JointRange::new(-30.0, 100.0),
+            JointRange::new(-110.0, 0.0),
+            JointRange::new(-90.0, 90.0),
+            JointRange::new(-180.0, 180.0),
+        ],
+    };
+}
+
+impl Default for Geometry {
+    /// [`Geometry::RV_M1`].
     fn default() -> Self {
-        Geometry {
-            shoulder_height: 300.0,
-            upper_arm: 250.0,
-            forearm: 160.0,
-            wrist_to_flange: 72.0,
-            tool_length: 107.0,
-            limits: [
-                JointRange::new(-150.0, 150.0),
-                JointRange::new(-30.0, 100.0),
-                JointRange::new(-110.0, 0.0),
-                JointRange::new(-90.0, 90.0),
-                JointRange::new(-180.0, 180.0),
-            ],
-        }
+        Geometry::RV_M1
     }
 }
 

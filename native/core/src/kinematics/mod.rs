@@ -13,7 +13,7 @@ mod backward;
 mod forward;
 mod geometry;
 
-pub use backward::{backward, backward_batch, Solutions, PARALLEL_BATCH_THRESHOLD};
+pub use backward::{backward, backward_batch, largest_turn, nearest_solution, Solutions, PARALLEL_BATCH_THRESHOLD};
 pub use forward::forward;
 pub use geometry::{Geometry, GeometryError, JointRange, JOINT_NAMES, MAX_LENGTH};
 
