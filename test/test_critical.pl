@@ -33,7 +33,7 @@ test(redeclare_other, [throws(error(permission_error(modify, critical_section, d
 test(bad_option, [throws(error(domain_error(critical_section_option, colour(red)), _))]) :-
     critical_section(decl_d, [colour(red)]).
 
-test(bad_region, [throws(error(domain_error(region, box(1, 2)), _))]) :-
+test(bad_region, [throws(error(domain_error(box, box(1, 2)), _))]) :-
     critical_section(decl_e, [region(box(1, 2))]).
 
 test(bad_name, [throws(error(type_error(atom, 42), _))]) :-
@@ -45,7 +45,7 @@ test(unknown_enter, [throws(error(existence_error(critical_section, nowhere), _)
 test(unknown_with, [throws(error(existence_error(critical_section, nowhere), _))]) :-
     with_critical_section([nowhere], true).
 
-test(bad_timeout, [throws(error(type_error(timeout, -1), _))]) :-
+test(bad_timeout, [throws(error(domain_error(timeout, -1), _))]) :-
     critical_section(decl_f, []),
     enter(decl_f, -1).
 

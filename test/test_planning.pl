@@ -98,7 +98,7 @@ test(at_a_place_already, [Jobs == []]) :-
                ( tp_a :: located(point(0, 0, 15)),
                  tasks([at(tp_a, point(5, -5, 20))], Jobs, _) )).
 
-test(place_not_a_point, [throws(error(domain_error(place_point, tp_left), _))]) :-
+test(place_not_a_point, [throws(error(domain_error(cell_point, tp_left), _))]) :-
     with_world([tp_left-[tp_a]], tasks([at(tp_a, tp_left)], _, _)).
 
 test(two_workpieces_at_one_place,

@@ -134,7 +134,7 @@ test(unbound_priority, [error(instantiation_error)]) :-
 test(unbound_time_limit, [error(instantiation_error)]) :-
     schedule(problem([task(a, 1)], []), 1, _, [time_limit(_)]).
 
-test(not_a_number_time_limit, [error(domain_error(time_limit, NaN))]) :-
+test(not_a_number_time_limit, [error(domain_error(timeout, NaN))]) :-
     NaN is nan,
     schedule(problem([task(a, 1)], []), 1, _, [time_limit(NaN)]).
 

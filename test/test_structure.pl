@@ -21,16 +21,9 @@
 :- use_module(library(lists)).
 :- use_module(library(pairs)).
 :- use_module(library(ugraphs)).
-:- use_module(library(filesex), [directory_member/3, directory_file_path/3]).
+:- use_module(library(filesex), [directory_file_path/3]).
 :- use_module(library(occurs), [sub_term/2]).
-
-:- dynamic library_root/1.
-
-:- prolog_load_context(directory, Dir),
-   directory_file_path(Dir, '../prolog', Prolog0),
-   absolute_file_name(Prolog0, Prolog, [file_type(directory)]),
-   retractall(library_root(_)),
-   assertz(library_root(Prolog)).
+:- use_module(lib/library_source).
 
 
                  /*******************************
@@ -48,19 +41,13 @@ module_graph(Edges) :-
     library_files(Files),
     maplist(file_module, Files, Modules),
     pairs_keys_values(FileModules, Files, Modules),
-    findall(Op, ( member(File, Files), module_op(File, Op) ), Ops),
+    library_operators(Ops),
     findall(Edge,
             ( member(File-Module, FileModules),
               file_edge(File, Module, FileModules, Ops, Edge)
             ),
             Edges0),
     sort(Edges0, Edges).
-
-library_files(Files) :-
-    library_root(Root),
-    findall(File, directory_member(Root, File, [extensions([pl]), recursive(true)]),
-            Files0),
-    sort(Files0, Files).
 
 file_module(File, Module) :-
     setup_call_cleanup(open(File, read, In),
@@ -71,39 +58,11 @@ file_module(File, Module) :-
     ;   Module = user
     ).
 
-%   The operators a module exports: the terms of other modules are read
-%   with them, as the files that import them are loaded with them.
-module_op(File, op(P, T, N)) :-
-    setup_call_cleanup(open(File, read, In),
-                       read_term(In, Term, []),
-                       close(In)),
-    Term = (:- module(_, Exports)),
-    member(op(P, T, N), Exports).
-
 file_edge(File, Module, FileModules, Ops, edge(Module, To, Why)) :-
     file_terms(File, Ops, Terms),
     member(Term, Terms),
     term_reference(Term, File, FileModules, To, Why),
     To \== Module.
-
-file_terms(File, Ops, Terms) :-
-    Scratch = test_structure_reading,
-    forall(member(op(P, T, N), Ops), op(P, T, Scratch:N)),
-    setup_call_cleanup(open(File, read, In),
-                       read_all(In, Scratch, Terms),
-                       close(In)).
-
-read_all(In, Scratch, Terms) :-
-    read_term(In, Term, [module(Scratch)]),
-    (   Term == end_of_file
-    ->  Terms = []
-    ;   (   Term = (:- op(P, T, N))
-        ->  op(P, T, Scratch:N)
-        ;   true
-        ),
-        Terms = [Term|Rest],
-        read_all(In, Scratch, Rest)
-    ).
 
 term_reference((:- Directive), File, FileModules, To, import(Spec)) :-
     import_directive(Directive, Specs),

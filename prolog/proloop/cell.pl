@@ -272,13 +272,16 @@ cell_time(Cell, Seconds) :-
 %
 %   Lets Seconds of simulated time pass: the conveyor runs, workpieces
 %   fall and the other arms go on with their commands.
+%
+%   @error domain_error(nonneg_number, Seconds) for a negative wait,
+%   domain_error(cell_wait, Seconds) for one longer than 10^6 s
 
 cell_wait(Cell, Seconds) :-
     cell_id(Cell, Id),
     must_be(number, Seconds),
     (   Seconds >= 0
     ->  true
-    ;   domain_error(non_negative, Seconds)
+    ;   domain_error(nonneg_number, Seconds)
     ),
     cell_wait_native(Id, Seconds).
 

@@ -92,7 +92,7 @@ check_section_option(region(Box)) :-
     must_be(compound, Box),
     (   Box = box(X1, Y1, Z1, X2, Y2, Z2)
     ->  maplist(must_be(number), [X1, Y1, Z1, X2, Y2, Z2])
-    ;   domain_error(region, Box)
+    ;   domain_error(box, Box)
     ).
 check_section_option(Option) :-
     domain_error(critical_section_option, Option).
@@ -174,7 +174,7 @@ check_enter_option(Option) :-
     ->  must_be(number, Seconds),
         (   Seconds > 0
         ->  true
-        ;   domain_error(positive_interval, Seconds)
+        ;   domain_error(positive_number, Seconds)
         )
     ;   domain_error(enter_option, Option)
     ).

@@ -26,8 +26,9 @@ that a call that waits several times waits no longer in total.
 %
 %   Timeout is the value of the flag `proloop_timeout`.
 %
-%   @error type_error(timeout, T) if the flag holds something else than
-%   `infinite` or a non-negative number
+%   @error domain_error(timeout, T) if the flag holds a negative number,
+%   type_error(timeout, T) if it holds something else than `infinite`
+%   or a number
 
 default_timeout(Timeout) :-
     current_prolog_flag(proloop_timeout, Timeout),
@@ -37,17 +38,20 @@ default_timeout(Timeout) :-
 %
 %   Checks that Timeout is `infinite` or a non-negative number.
 %
-%   @error type_error(timeout, Timeout) otherwise
+%   @error instantiation_error if Timeout is unbound
+%   @error domain_error(timeout, Timeout) for a negative number or NaN
+%   @error type_error(timeout, Timeout) for anything else
 
 must_be_timeout(Timeout) :-
     (   Timeout == infinite
     ->  true
-    ;   number(Timeout),
-        Timeout >= 0
-    ->  true
     ;   var(Timeout)
     ->  instantiation_error(Timeout)
-    ;   type_error(timeout, Timeout)
+    ;   \+ number(Timeout)
+    ->  type_error(timeout, Timeout)
+    ;   Timeout >= 0
+    ->  true
+    ;   domain_error(timeout, Timeout)
     ).
 
 %!  deadline(+Timeout, -Deadline) is det.

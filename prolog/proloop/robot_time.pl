@@ -143,7 +143,7 @@ nonneg_number(X) :-
     must_be_finite(X),
     (   X >= 0
     ->  true
-    ;   domain_error(nonneg, X)
+    ;   domain_error(nonneg_number, X)
     ).
 
 %   must_be_finite(@X): X is a number that a float holds, neither NaN nor

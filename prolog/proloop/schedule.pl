@@ -11,6 +11,7 @@
 :- use_module(library(lists)).
 :- use_module(library(option)).
 :- use_module(library(proloop/task_graph)).
+:- use_module(library(proloop/deadline), [must_be_timeout/1]).
 :- use_module(schedule/model, [search_context/4, with_priority/3]).
 :- use_module(schedule/list).
 :- use_module(schedule/search).
@@ -155,11 +156,7 @@ schedule(Problem, Processors, Schedule, Options) :-
 time_limit_deadline(Limit, Deadline) :-
     (   Limit == infinite
     ->  Deadline = inf
-    ;   must_be(number, Limit),
-        (   Limit >= 0
-        ->  true
-        ;   domain_error(time_limit, Limit)
-        ),
+    ;   must_be_timeout(Limit),
         get_time(Now),
         catch(Deadline is Now + Limit,
               error(evaluation_error(float_overflow), _),

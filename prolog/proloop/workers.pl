@@ -94,7 +94,7 @@ check_pool_option(Option) :-
     ->  must_be(number, S),
         (   S > 0
         ->  true
-        ;   domain_error(positive_seconds, S)
+        ;   domain_error(positive_number, S)
         )
     ;   domain_error(worker_pool_option, Option)
     ).

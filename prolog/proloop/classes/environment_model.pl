@@ -104,7 +104,7 @@ box_top_centre(box(X1, Y1, Z1, X2, Y2, Z2), point(X, Y, Z)) :-
     Y is (Y1 + Y2) / 2,
     Z is max(Z1, Z2) + 16.
 box_top_centre(Box, _) :-
-    domain_error(model_box, Box).
+    domain_error(box, Box).
 
 device_item(Cell, Device, Item) :-
     cell_description(Cell, Description),

@@ -9,6 +9,7 @@
 :- use_module(library(pairs)).
 :- use_module(library(ordsets)).
 :- use_module(library(aggregate)).
+:- use_module(library(proloop/cell), [must_be_cell_point/1]).
 :- use_module(library(proloop/schedule)).
 :- use_module(library(proloop/task_graph), [problem_graph/2]).
 
@@ -106,7 +107,7 @@ method(plan(Goal, Plan)) :-
     must_be(number, Unit),
     (   Unit > 0
     ->  true
-    ;   domain_error(positive_time_unit, Unit)
+    ;   domain_error(positive_number, Unit)
     ),
     predicted_points(Jobs, Precedences, Points),
     maplist(task_time(Robots, Unit, Points), Jobs, Tasks),
@@ -222,7 +223,7 @@ goal_pairs(Part, Pairs, Rest) :-
     ->  goal_objects(W, T),
         Pairs = [W-T|Rest]
     ;   Part = at(W, T)
-    ->  must_be_place(T),
+    ->  must_be_cell_point(T),
         goal_objects(W, T),
         Pairs = [W-T|Rest]
     ;   Part = stack(Base, Workpieces)
@@ -243,19 +244,12 @@ goal_objects(W, T) :-
     ;   existence_error(workpiece, W)
     ),
     (   T = point(_, _, _)
-    ->  must_be_place(T)
+    ->  must_be_cell_point(T)
     ;   must_be(atom, T),
         (   instance_of(T, environment_model)
         ->  true
         ;   existence_error(environment_model, T)
         )
-    ).
-
-must_be_place(Place) :-
-    (   Place = point(X, Y, Z)
-    ->  maplist(must_be(number), [X, Y, Z])
-    ;   must_be(nonvar, Place),
-        domain_error(place_point, Place)
     ).
 
 goal_chain_ends(W, Wanted, Seen) :-
