@@ -343,7 +343,8 @@ impl SharedCell {
             let early = due - now.duration_since(pacing.wall).as_secs_f64();
             if early > 0.0 {
                 drop(state);
-                std::thread::sleep(Duration::from_secs_f64(early.min(MAX_SLEEP.as_secs_f64())));
+                let pause = Duration::try_from_secs_f64(early).unwrap_or(MAX_SLEEP);
+                std::thread::sleep(pause.min(MAX_SLEEP));
                 return Ok(());
             }
             if -early > MAX_LAG.as_secs_f64() {
