@@ -330,7 +330,8 @@ test(sync_deadlock_detected) :-
     assertion(E = proloop_deadlock([waits(Me, sync(wr_1), T), waits(T, wr_buffer, Me)])).
 
 test(section_released_after_deadlock, [true(Holder-Waiting == none-[])]) :-
-    catch(call_with_time_limit(10, wr_1 :: job), _, true),
+    catch(call_with_time_limit(10, wr_1 :: job), E, true),
+    assertion(subsumes_term(proloop_deadlock(_), E)),
     critical_queue(wr_buffer, Holder, Waiting).
 
 :- end_tests(wait_for_graph).

@@ -196,25 +196,24 @@ library_exception(Name, File) :-
     Ball \= error(_, _),
     functor(Ball, Name, _).
 
+%   undocumented(:Raised, -Missing): the Key-File pairs of call(Raised,
+%   Key, Path) that docs/errors.md does not name.
+undocumented(Raised, Missing) :-
+    findall(Key-File,
+            ( call(Raised, Key, Path),
+              \+ documented_formal(Key, _),
+              file_base_name(Path, File)
+            ),
+            Missing0),
+    sort(Missing0, Missing).
+
 :- begin_tests(errors).
 
 test(library_formals_documented, Missing == []) :-
-    findall(Key-File,
-            ( library_formal(Key, File0),
-              \+ documented_formal(Key, _),
-              file_base_name(File0, File)
-            ),
-            Missing0),
-    sort(Missing0, Missing).
+    undocumented(library_formal, Missing).
 
 test(native_formals_documented, Missing == []) :-
-    findall(Key-File,
-            ( native_formal(Key, File0),
-              \+ documented_formal(Key, _),
-              file_base_name(File0, File)
-            ),
-            Missing0),
-    sort(Missing0, Missing).
+    undocumented(native_formal, Missing).
 
 test(documented_formals_raised, Stale == []) :-
     findall(Cell,
