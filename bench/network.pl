@@ -317,13 +317,35 @@ size_plot(File, StoreRows, PacketRows, QueuePoints, fit(_, QS, QB)) :-
             Nested),
     append(Nested, Emulated),
     findall(B-T, ( member(B-_, QueuePoints), T is QS + QB*B ), QueueLine),
-    append(Emulated,
-           [ series('SWI-Prolog thread queue, measured', '#2ca02c', points, QueuePoints),
-             series('SWI-Prolog thread queue, least-squares fit', '#2ca02c', line, QueueLine)
+    net_series(NetSeries),
+    append([ Emulated,
+             [ series('SWI-Prolog thread queue, measured', '#2ca02c', points, QueuePoints),
+               series('SWI-Prolog thread queue, least-squares fit', '#2ca02c', line, QueueLine)
+             ],
+             NetSeries
            ],
            Series),
     svg_log_plot(File, 'Message time against size: emulated T800 and this machine',
                  axes('message size (bytes)', 'time (s)'), Series).
+
+%   The one-way times between two processes over Zenoh that bench/net.pl
+%   measured, when it has run (make bench runs it first).
+net_series(Series) :-
+    NetPoints = 'out/bench/net_points.pl',
+    (   exists_file(NetPoints)
+    ->  setup_call_cleanup(
+            open(NetPoints, read, In),
+            ( read_term(In, net_one_way(Points), []),
+              read_term(In, net_fit(Startup, PerByte), []) ),
+            close(In)),
+        findall(B-T, ( member(B-_, Points), T is Startup + PerByte*B ), Line),
+        Series = [ series('two PROLoop processes over Zenoh (bench/net.pl), measured', '#9467bd',
+                          points, Points),
+                   series('two PROLoop processes over Zenoh, least-squares fit', '#9467bd',
+                          line, Line)
+                 ]
+    ;   Series = []
+    ).
 
 hop_series(Mode, Rows, Colour, H, [Points, Line]) :-
     findall(B-E, ( member(row(B, Cells), Rows), memberchk(hops(H, E, _), Cells) ), Ps),

@@ -139,6 +139,13 @@ test(par_iii_errors_come_back) :-
     assertion(memberchk(async_error(far, explode, exception(error(domain_error(nt_thing, 42), _))),
                         Errors)).
 
+%   Three methods that block until released keep busy more serving
+%   threads than a session starts with: the release can only run on a
+%   thread added for it, and the added threads end when idle.
+test(blocked_methods_do_not_hold_up_another_request, [true(Left == 2)]) :-
+    with_far(( forall(between(1, 3, _), far :<< block),
+               far :: release(3),
+               eventually(( far :: serving_threads(Left), Left == 2 ), 20) )).
 test(proloop_timeout_bounds_a_remote_wait, [true(Caught == time_limit_exceeded)]) :-
     current_prolog_flag(proloop_timeout, Old),
     with_far(setup_call_cleanup(

@@ -54,6 +54,7 @@
             net_report_native/2,         % +Node, +Payload
             net_stop_native/1,           % +Node
             net_next_incoming_native/2,  % +Timeout, -Incoming
+            net_wait_stalled_native/1,   % +Timeout
             net_reply_native/2           % +Id, +Text
           ]).
 
@@ -311,6 +312,12 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %   `infinite`): request(Id, Name, Payload, From), one_way(Name, Payload,
 %   From), report(From, Payload) or stop(From); fails when nothing came in
 %   time.
+
+%!  net_wait_stalled_native(+Timeout) is semidet.
+%
+%   Succeeds when what arrived for this node has waited 10 ms with no
+%   thread taking any (all of them are busy); fails when that did not
+%   happen within Timeout (seconds or `infinite`).
 
 %!  net_reply_native(+Id, +Text) is det.
 %

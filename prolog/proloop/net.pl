@@ -11,12 +11,12 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(option)).
+:- use_module(library(aggregate)).
 :- use_module(library(socket), [gethostname/1]).
 :- use_module(native).
 :- use_module(names, [name_entry/3]).
 :- use_module(deadline, [default_timeout/1]).
 :- use_module(mailbox, [activation_result/3, close_mailbox/1]).
-:- use_module(workers, [run_detached/1]).
 :- use_module(dispatch, [deliver/2]).
 % The hooks this library defines clauses of.
 :- use_module(messages, []).
@@ -54,7 +54,8 @@ space within two seconds; calls waiting on it raise
 existence_error(object, Name).
 
 The receiving process dispatches a remote message only as a method of
-an exported object, never as a goal, on the worker pool.
+an exported object, never as a goal, on serving threads of its own that
+grow while methods wait (docs/distribution.md).
 */
 
 :- dynamic
@@ -62,7 +63,8 @@ an exported object, never as a goal, on the worker pool.
     exported_/1,                        % Instance
     called_/1,                          % Node: a peer this process sent work to
     contacted_/1,                       % Receiver: a remote one this process sent to
-    serving_/3.                         % Thread, From, RequestId
+    generation_/1,                      % Generation: of the open session's threads
+    server_/3.                          % Thread, Generation, permanent or temporary
 
 %!  net_open(+Options) is det.
 %
@@ -285,11 +287,13 @@ proloop_messages:remote_detached(Receiver, Messages) :-
            ( canonical_text([Message], Payload),
              net_post_native(Receiver, Payload) )).
 
-%   The emergency stop reaches the peers this process sent work to; a
-%   clause of the hook must succeed, also with no session open.
+%   The emergency stop reaches the peers this process sent work to, and
+%   the work this process serves for its peers; a clause of the hook must
+%   succeed, also with no session open.
 proloop_messages:stop_robots :-
     (   session_(_)
-    ->  forall(called_(Node), catch(net_stop_native(Node), _, true))
+    ->  forall(called_(Node), catch(net_stop_native(Node), _, true)),
+        stop_serving(any)
     ;   true
     ).
 
@@ -307,58 +311,141 @@ canonical_text(Term, Text) :-
                  *            SERVING           *
                  *******************************/
 
-%   One thread takes what arrives; each request runs as a job of the
-%   worker pool, so that a long method never holds up another.
+%   The serving threads wait for what arrives inside the session itself,
+%   so a request reaches the thread that runs its method with no hop
+%   between threads, and nothing on that path takes a lock.  A long
+%   method never holds up another request for long: when what arrived
+%   has waited 10 ms with every serving thread busy, the supervisor
+%   starts another one, up to max_servers, which ends when it finds
+%   nothing waiting.  A flood of short messages keeps the queue moving and
+%   so adds no thread.  The threads of a session (its generation) end
+%   with it.
+
+max_servers(64).
+permanent_servers(2).
 
 start_server :-
-    thread_create(serve_loop, _, [alias(proloop_net_server), detached(false)]).
+    with_mutex(proloop_net_servers,
+               (   (   retract(generation_(Previous))
+                   ->  Generation is Previous + 1
+                   ;   Generation = 1
+                   ),
+                   assertz(generation_(Generation)),
+                   permanent_servers(Permanent),
+                   forall(between(1, Permanent, _),
+                          start_serving_thread(Generation, permanent))
+               )),
+    thread_create(supervise(Generation), _, [detached(true)]).
 
+%   Runs with the mutex proloop_net_servers held.
+start_serving_thread(Generation, Role) :-
+    thread_create(serve_loop(Generation, Role), Thread, [detached(true)]),
+    assertz(server_(Thread, Generation, Role)).
+
+%   A new generation makes every thread of the old one leave: the idle
+%   ones and the supervisor within a slice of their wait, the busy ones
+%   when their method is done.
 stop_server :-
-    (   catch(thread_send_message(proloop_net_server, stop), _, fail)
-    ->  thread_join(proloop_net_server, _)
+    with_mutex(proloop_net_servers,
+               (   retract(generation_(Generation))
+               ->  Next is Generation + 1,
+                   assertz(generation_(Next))
+               ;   true
+               )).
+
+supervise(Generation) :-
+    (   \+ generation_(Generation)
+    ->  true
+    ;   catch(net_wait_stalled_native(0.1), Error, true)
+    ->  (   var(Error)
+        ->  with_mutex(proloop_net_servers, add_serving_thread(Generation)),
+            supervise(Generation)
+        ;   closed_session(Error)
+        ->  true
+        ;   print_message(error, Error)
+        )
+    ;   supervise(Generation)
+    ).
+
+closed_session(error(existence_error(net_session, _), _)).
+
+add_serving_thread(Generation) :-
+    max_servers(Max),
+    aggregate_all(count, server_(_, Generation, _), Count),
+    (   Count < Max,
+        generation_(Generation)
+    ->  start_serving_thread(Generation, temporary)
     ;   true
     ).
 
-serve_loop :-
-    (   thread_peek_message(stop)
-    ->  true
-    ;   catch(net_next_incoming_native(0.1, Incoming), Error, true)
+%   A temporary thread serves until it finds nothing waiting.
+serve_loop(Generation, Role) :-
+    (   \+ generation_(Generation)
+    ->  leave_servers
+    ;   role_wait(Role, Wait),
+        catch(net_next_incoming_native(Wait, Incoming), Error, true)
     ->  (   var(Error)
         ->  catch(ignore(take(Incoming)), Problem, print_message(error, Problem)),
-            serve_loop
-        ;   print_message(error, Error)             % the session has gone
+            serve_loop(Generation, Role)
+        ;   closed_session(Error)
+        ->  leave_servers
+        ;   print_message(error, Error),
+            leave_servers
         )
-    ;   serve_loop                                  % nothing came
+    ;   Role == temporary
+    ->  leave_servers
+    ;   serve_loop(Generation, Role)                    % nothing came
     ).
 
+role_wait(permanent, 0.1).
+role_wait(temporary, 0).
+
+leave_servers :-
+    thread_self(Me),
+    with_mutex(proloop_net_servers, retractall(server_(Me, _, _))).
+
 take(request(Id, Name, Payload, From)) :-
-    run_detached(['$net'(Id)-(proloop_net:serve_request(Id, Name, Payload, From))]).
+    serving(From, serve_request(Id, Name, Payload)).
 take(one_way(Name, Payload, From)) :-
-    run_detached(['$net'(one_way)-(proloop_net:serve_one_way(Name, Payload, From))]).
+    serving(From, serve_one_way(Name, Payload, From)).
 take(report(_From, Payload)) :-
     (   catch(term_string(async_error(Receiver, Message, Problem), Payload), _, fail)
     ->  proloop_workers:detached_problem(async(Receiver, Message), Problem)
     ;   true
     ).
 take(stop(From)) :-
-    forall(serving_(Thread, From, _),
-           catch(thread_signal(Thread, throw(proloop_stopped)), _, true)).
+    stop_serving(From).
 
-:- public serve_request/4, serve_one_way/3.
+%   serving(+From, :Goal): Goal runs the work of the peer From, which
+%   that peer's emergency stop interrupts (stop_serving/1).
+serving(From, Goal) :-
+    setup_call_cleanup(
+        nb_setval(proloop_net_serving, From),
+        Goal,
+        nb_setval(proloop_net_serving, '')).
 
-serve_request(Id, Name, Payload, From) :-
-    serving(From, Id, request_reply(Name, Payload, Reply)),
+%   Every serving thread checks in itself whether it runs work of From:
+%   the one to stop is known only there, at that moment.
+stop_serving(From) :-
+    forall(server_(Thread, _, _),
+           catch(thread_signal(Thread, proloop_net:stop_if_serving(From)), _, true)).
+
+:- public stop_if_serving/1.
+
+stop_if_serving(From) :-
+    (   nb_current(proloop_net_serving, Serving),
+        (   From == any
+        ->  Serving \== ''
+        ;   Serving == From
+        )
+    ->  throw(proloop_stopped)
+    ;   true
+    ).
+
+serve_request(Id, Name, Payload) :-
+    request_reply(Name, Payload, Reply),
     canonical_text(Reply, Text),
     net_reply_native(Id, Text).
-
-%   serving(+From, +Id, :Goal): Goal runs the work of the peer From, which
-%   that peer's emergency stop interrupts.
-serving(From, Id, Goal) :-
-    thread_self(Me),
-    setup_call_cleanup(
-        assertz(serving_(Me, From, Id)),
-        Goal,
-        retractall(serving_(Me, _, Id))).
 
 request_reply(Name, Payload, Reply) :-
     (   catch(term_string(Messages, Payload), Error, true),
@@ -392,7 +479,7 @@ result_reply(failed, false).
 result_reply(exception(E), error(E)).
 
 serve_one_way(Name, Payload, From) :-
-    serving(From, one_way, request_reply(Name, Payload, Reply)),
+    request_reply(Name, Payload, Reply),
     (   Reply = true(_)
     ->  true
     ;   From == ''

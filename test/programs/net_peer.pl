@@ -34,6 +34,14 @@ method(nap(Seconds)) :-
     sleep(Seconds).
 method(where(Node)) :-
     net_node(Node).
+method(block) :-                        % until a release/1 opens the gate
+    thread_get_message(nt_gate, open).
+method(release(N)) :-
+    forall(between(1, N, _), thread_send_message(nt_gate, open)).
+method(serving_threads(N)) :-
+    aggregate_all(count, proloop_net:server_(_, _, _), N).
+
+:- message_queue_create(_, [alias(nt_gate)]).
 
 :- initialization(main, main).
 

@@ -77,11 +77,31 @@ impl Incoming {
     }
 }
 
-#[derive(Default)]
 struct Queue {
     items: VecDeque<Incoming>,
     bytes: usize,
     closed: bool,
+    /// When the queue last made progress: the last item was taken, or
+    /// the queue went from empty to not empty.
+    progress: Instant,
+}
+
+impl Default for Queue {
+    fn default() -> Self {
+        Queue {
+            items: VecDeque::new(),
+            bytes: 0,
+            closed: false,
+            progress: Instant::now(),
+        }
+    }
+}
+
+impl Queue {
+    /// Since when items have been waiting with nobody taking any.
+    fn stalled_since(&self) -> Option<Instant> {
+        (!self.items.is_empty()).then_some(self.progress)
+    }
 }
 
 /// The bounded queue of incoming messages.
@@ -89,6 +109,9 @@ pub(crate) struct Inbox {
     queue: Mutex<Queue>,
     readable: Condvar,
     writable: Condvar,
+    /// Signalled when the queue goes from empty to not empty, for
+    /// [`Inbox::wait_stalled`].
+    filled: Condvar,
     max_items: usize,
     max_bytes: usize,
 }
@@ -99,6 +122,7 @@ impl Inbox {
             queue: Mutex::new(Queue::default()),
             readable: Condvar::new(),
             writable: Condvar::new(),
+            filled: Condvar::new(),
             max_items,
             max_bytes,
         }
@@ -135,23 +159,35 @@ impl Inbox {
                 Err(poisoned) => poisoned.into_inner().0,
             };
         }
-        queue.bytes += bytes;
-        queue.items.push_back(item);
+        self.enqueue(queue, item, false);
+        Ok(())
+    }
+
+    fn enqueue(&self, mut queue: MutexGuard<'_, Queue>, item: Incoming, first: bool) {
+        let was_empty = queue.items.is_empty();
+        if was_empty {
+            queue.progress = Instant::now();
+        }
+        queue.bytes += item.bytes();
+        if first {
+            queue.items.push_front(item);
+        } else {
+            queue.items.push_back(item);
+        }
         drop(queue);
         self.readable.notify_one();
-        Ok(())
+        if was_empty {
+            self.filled.notify_all();
+        }
     }
 
     /// Queues `item` first, whatever the bounds: emergency stops.
     pub fn push_urgent(&self, item: Incoming) {
-        let mut queue = self.lock();
+        let queue = self.lock();
         if queue.closed {
             return;
         }
-        queue.bytes += item.bytes();
-        queue.items.push_front(item);
-        drop(queue);
-        self.readable.notify_one();
+        self.enqueue(queue, item, true);
     }
 
     /// The next item, waiting up to `timeout` (`None`: without limit) in
@@ -170,6 +206,7 @@ impl Inbox {
             }
             if let Some(item) = queue.items.pop_front() {
                 queue.bytes -= item.bytes();
+                queue.progress = Instant::now();
                 drop(queue);
                 self.writable.notify_all();
                 return Ok(Some(item));
@@ -194,6 +231,51 @@ impl Inbox {
         }
     }
 
+    /// Waits up to `timeout` (`None`: without limit) until items have
+    /// waited for `stall` with nobody taking any: every consumer is busy.
+    /// Whether they have; the wait goes in slices of at most [`SLICE`]
+    /// between which `keep_waiting` may end it.
+    pub fn wait_stalled(
+        &self,
+        stall: Duration,
+        timeout: Option<Duration>,
+        keep_waiting: &mut dyn FnMut() -> bool,
+    ) -> Result<bool, NetError> {
+        let deadline = timeout.and_then(|timeout| Instant::now().checked_add(timeout));
+        let mut queue = self.lock();
+        loop {
+            if queue.closed {
+                return Err(NetError::Closed);
+            }
+            let now = Instant::now();
+            let stalled_at = queue.stalled_since().and_then(|since| since.checked_add(stall));
+            if stalled_at.is_some_and(|at| now >= at) {
+                return Ok(true);
+            }
+            if deadline.is_some_and(|deadline| now >= deadline) {
+                return Ok(false);
+            }
+            let until = match (stalled_at, deadline) {
+                (Some(at), Some(deadline)) => Some(at.min(deadline)),
+                (at, deadline) => at.or(deadline),
+            };
+            let slice = until.map_or(SLICE, |until| until.saturating_duration_since(now).min(SLICE));
+            // Only a filled or closed queue wakes this wait early: taking
+            // items, however often, does not.
+            queue = match self.filled.wait_timeout(queue, slice) {
+                Ok((queue, _)) => queue,
+                Err(poisoned) => poisoned.into_inner().0,
+            };
+            if slice == SLICE {
+                drop(queue);
+                if !keep_waiting() {
+                    return Err(NetError::Interrupted);
+                }
+                queue = self.lock();
+            }
+        }
+    }
+
     /// Empties the inbox and refuses everything from now on.
     pub fn close(&self) {
         let mut queue = self.lock();
@@ -203,6 +285,7 @@ impl Inbox {
         drop(queue);
         self.readable.notify_all();
         self.writable.notify_all();
+        self.filled.notify_all();
     }
 
     #[cfg(test)]
@@ -522,6 +605,29 @@ mod tests {
         };
         assert!(inbox.push(one_way("b"), Duration::from_secs(5)).is_ok());
         assert_eq!(popper.join().ok().and_then(|r| r.ok()).flatten(), Some(one_way("a")));
+    }
+
+    #[test]
+    fn a_queue_nobody_takes_from_is_stalled() {
+        let inbox = Inbox::new(4, 100);
+        let stall = Duration::from_millis(30);
+        let mut go_on = || true;
+        assert_eq!(
+            inbox.wait_stalled(stall, Some(Duration::from_millis(60)), &mut go_on),
+            Ok(false),
+            "an empty queue is not stalled"
+        );
+        assert!(inbox.push(one_way("a"), Duration::ZERO).is_ok());
+        assert_eq!(inbox.wait_stalled(stall, Some(Duration::from_secs(5)), &mut go_on), Ok(true));
+        assert!(inbox.push(one_way("b"), Duration::ZERO).is_ok());
+        assert!(inbox.pop(Some(Duration::ZERO), &mut go_on).is_ok());
+        assert_eq!(
+            inbox.wait_stalled(stall, Some(Duration::ZERO), &mut go_on),
+            Ok(false),
+            "an item was just taken"
+        );
+        inbox.close();
+        assert_eq!(inbox.wait_stalled(stall, Some(Duration::ZERO), &mut go_on), Err(NetError::Closed));
     }
 
     #[test]

@@ -242,6 +242,19 @@ impl Session {
         self.server.inbox.pop(timeout, keep_waiting)
     }
 
+    /// Waits up to `timeout` until what arrived has waited for `stall`
+    /// with no consumer of [`Session::next_incoming`] taking any: all of
+    /// them are busy, and one more would help. Whether that happened.
+    pub fn wait_stalled(
+        &self,
+        stall: Duration,
+        timeout: Option<Duration>,
+        keep_waiting: &mut dyn FnMut() -> bool,
+    ) -> Result<bool, NetError> {
+        self.check_open()?;
+        self.server.inbox.wait_stalled(stall, timeout, keep_waiting)
+    }
+
     /// Answers request `id` with `text`, from any thread. `Ok(false)` when
     /// the request is no longer waiting: answered already, or dropped
     /// because its caller gave up.

@@ -23,6 +23,10 @@ use std::time::Duration;
 use swipl::fli::{self, term_t};
 use swipl::prelude::*;
 
+/// How long what arrived may wait, with every serving thread busy, before
+/// library(proloop/net) starts another serving thread.
+const SERVERS_STALL: Duration = Duration::from_millis(10);
+
 static SESSION: Mutex<Option<Arc<Session>>> = Mutex::new(None);
 
 fn slot() -> MutexGuard<'static, Option<Arc<Session>>> {
@@ -440,6 +444,19 @@ predicates! {
         }
     }
 
+    /// net_wait_stalled_native(+Timeout): succeeds when what arrived has
+    /// waited SERVERS_STALL with no serving thread taking any; fails when
+    /// that did not happen within Timeout (seconds or `infinite`).
+    semidet fn net_wait_stalled_native(context, timeout_term) {
+        let session = session(context)?;
+        let timeout = timeout(context, timeout_term)?;
+        match session.wait_stalled(SERVERS_STALL, timeout, &mut keep_waiting) {
+            Ok(true) => Ok(()),
+            Ok(false) => Err(PrologError::Failure),
+            Err(error) => raise_net(context, error, timeout_term),
+        }
+    }
+
     /// net_reply_native(+Id, +Text): answers request Id; a request no
     /// longer waiting (its caller gave up) is ignored.
     semidet fn net_reply_native(context, id_term, text_term) {
@@ -458,6 +475,7 @@ predicates! {
 
 pub fn register() {
     register_net_open_native();
+    register_net_wait_stalled_native();
     register_net_close_native();
     register_net_node_native();
     register_net_peers_native();
