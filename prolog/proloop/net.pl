@@ -18,9 +18,10 @@
 :- use_module(deadline, [default_timeout/1]).
 :- use_module(mailbox, [activation_result/3, close_mailbox/1]).
 :- use_module(dispatch, [deliver/2]).
-% The hooks this library defines clauses of.
+% The hooks this library defines clauses of or calls.
 :- use_module(messages, []).
 :- use_module(objects, []).
+:- use_module(workers, []).
 
 /** <module> Objects across processes and hosts
 
