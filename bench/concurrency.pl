@@ -6,6 +6,9 @@
       - the cost of one message by each operator, against SEQ, and the
         round trip of a bare message queue to a persistent thread: the
         floor any operator that crosses threads pays on this machine;
+        with it the same round trip carrying a record of the message
+        that the sender asserts and the thread retracts, the least a
+        mailbox costs whose lists their sender can take back;
       - PAR_II fan-out to N objects and gather with sync/0;
       - entering and leaving a critical section, uncontended and with
         2 and 4 threads competing;
@@ -69,12 +72,14 @@ message_costs(Rows) :-
     per_op(forall(between(1, N, _), bench_1 :& echo(a, _)), N, ParI),
     per_op(forall(between(1, N, _), ( bench_1 :<<: echo(a, _), sync )), N, ParII),
     per_op(par_iii_round(N), N, ParIII),
-    raw_round_trip(N, Raw),
+    round_trip(bare, N, Raw),
+    round_trip(claimed, N, Claimed),
     Rows = [ row('SEQ  O :: M', Seq),
              row('PAR_I  O :& M', ParI),
              row('PAR_II  O :<<: M, sync', ParII),
              row('PAR_III  O :<< M (until all ran)', ParIII),
-             row('bare queue round trip to a thread', Raw)
+             row('bare queue round trip to a thread', Raw),
+             row('the same, with a claimed record', Claimed)
            ].
 
 %   PAR_III answers nothing: the run ends when a last message, sent after
@@ -88,25 +93,43 @@ par_iii_round(N) :-
 method(thread_signal_back(Thread)) :-
     thread_send_message(Thread, par_iii_done).
 
-raw_round_trip(N, Microseconds) :-
+%   round_trip(+Kind, +N, -Microseconds): a message to a persistent
+%   thread and its answer, through bare message queues.  Kind `claimed`
+%   adds what a mailbox needs so that the sender can take a list back
+%   that the thread has not taken yet: a record of the message, asserted
+%   before it is sent and claimed, retracted, by the thread.
+
+:- dynamic claimable/1.
+
+round_trip(Kind, N, Microseconds) :-
     message_queue_create(Queue),
     thread_self(Me),
-    thread_create(echo_loop(Queue), Thread, []),
-    per_op(forall(between(1, N, I),
-                  ( thread_send_message(Queue, ping(Me, I)),
-                    thread_get_message(pong(I)) )),
-           N, Microseconds),
+    thread_create(echo_loop(Kind, Queue), Thread, []),
+    per_op(forall(between(1, N, I), ping(Kind, Queue, Me, I)), N, Microseconds),
     thread_send_message(Queue, stop),
     thread_join(Thread, _),
     message_queue_destroy(Queue).
 
-echo_loop(Queue) :-
+ping(bare, Queue, Me, I) :-
+    thread_send_message(Queue, ping(Me, I)),
+    thread_get_message(pong(I)).
+ping(claimed, Queue, Me, I) :-
+    assertz(claimable(I)),
+    thread_send_message(Queue, ping(Me, I)),
+    thread_get_message(pong(I)).
+
+echo_loop(Kind, Queue) :-
     thread_get_message(Queue, Message),
     (   Message = ping(Client, I)
-    ->  thread_send_message(Client, pong(I)),
-        echo_loop(Queue)
+    ->  claim(Kind, I),
+        thread_send_message(Client, pong(I)),
+        echo_loop(Kind, Queue)
     ;   true
     ).
+
+claim(bare, _).
+claim(claimed, I) :-
+    retract(claimable(I)).
 
 		 /*******************************
 		 *            FAN-OUT           *
@@ -209,16 +232,26 @@ report(MessageRows, FanRows, CriticalRows, SpeedupRows) :-
     nl,
     memberchk(row('PAR_II  O :<<: M, sync', ParII), MessageRows),
     memberchk(row('bare queue round trip to a thread', Raw), MessageRows),
+    memberchk(row('the same, with a claimed record', Claimed), MessageRows),
     memberchk(fan(4, Four), FanRows),
+    RoundTripRatio is ParII / Raw,
+    ClaimedRatio is ParII / Claimed,
+    FloorRatio is Claimed / Raw,
     FanRatio is Four / One,
-    verdict(ParII =< 15, RoundTripOk),
+    verdict(RoundTripRatio =< 1.5, RoundTripOk),
     verdict(FanRatio =< 4, FanOk),
-    format("target: PAR_II round trip <= 15 us: ~1f us (~w; a bare queue round trip costs ~1f us here)~n",
-           [ParII, RoundTripOk, Raw]),
+    format("target: PAR_II post + sync / bare queue round trip <= 1.5x: ~2fx (~w)~n",
+           [RoundTripRatio, RoundTripOk]),
+    format("    (a claimed record alone makes the round trip ~2fx the bare one; PAR_II is ~2fx that)~n",
+           [FloorRatio, ClaimedRatio]),
     format("target: fan-out to 4 objects <= 4x one: ~2fx (~w)~n", [FanRatio, FanOk]).
 
 verdict(Goal, met) :- call(Goal), !.
 verdict(_, 'not met').
 
+% The round trips of bare queues are references, drawn grey.
 message_bar(row(Label, Us), bar(Label, Us, us, Colour)) :-
-    (   sub_atom(Label, 0, _, _, bare) -> Colour = '#999999' ; Colour = '#2b7bb9' ).
+    (   ( sub_atom(Label, 0, _, _, bare) ; sub_atom(Label, 0, _, _, 'the same') )
+    ->  Colour = '#999999'
+    ;   Colour = '#2b7bb9'
+    ).

@@ -7,8 +7,10 @@
     nanoseconds per operation, loop included; the empty loop is measured
     too, so the table also gives the cost net of the loop.  The sends are
     compiled as in any PROLoop program: the benchmark generates a program
-    module with the classes and the loops and loads it like a file.
-    Prints tables and writes out/bench/messages.txt and
+    module with the classes and the loops and loads it like a file.  The
+    targets are ratios of figures of one run; replacing a dynamic fact is
+    measured with them, as the least a write to an instance variable
+    costs.  Prints tables and writes out/bench/messages.txt and
     out/bench/messages.svg.
 */
 
@@ -48,7 +50,8 @@ main :-
                        case(set_msg, 'set_val/2 message', loop_set_message),
                        case(get_body, 'get_val/2 in a method body', loop_get_body),
                        case(set_body, 'set_val/2 in a method body', loop_set_body),
-                       case(create, 'create + destroy an instance', loop_create)
+                       case(create, 'create + destroy an instance', loop_create),
+                       case(replace, 'replace a dynamic fact', loop_replace_fact)
                      ], Basics),
     maplist(measure, DepthCases, DepthResults),
     maplist(measure, WidthCases, WidthResults),
@@ -84,7 +87,7 @@ program_header :-
     format("class(bench_counter, object, [value = 0]).~n"),
     format("method(ping).~n"),
     format("method(get_loop(N)) :- ( between(1, N, _), get_val(value, _), fail ; true ).~n"),
-    format("method(set_loop(N)) :- ( between(1, N, _), set_val(value, 1), fail ; true ).~n"),
+    format("method(set_loop(N)) :- ( between(1, N, I), set_val(value, I), fail ; true ).~n"),
     format(":- bench_counter :: create(bench_1, none).~n~n"),
     format("plain_ping(_).~n"),
     format("loop_empty(N) :- ( between(1, N, _), fail ; true ).~n"),
@@ -93,10 +96,12 @@ program_header :-
     format("loop_send_run_time(N) :- M = ping, ( between(1, N, _), bench_1 :: M, fail ; true ).~n"),
     format("loop_send_list(N) :- ( between(1, N, _), bench_1 :: [ping, ping], fail ; true ).~n"),
     format("loop_get_message(N) :- ( between(1, N, _), bench_1 :: get_val(value, _), fail ; true ).~n"),
-    format("loop_set_message(N) :- ( between(1, N, _), bench_1 :: set_val(value, 1), fail ; true ).~n"),
+    format("loop_set_message(N) :- ( between(1, N, I), bench_1 :: set_val(value, I), fail ; true ).~n"),
     format("loop_get_body(N) :- bench_1 :: get_loop(N).~n"),
     format("loop_set_body(N) :- bench_1 :: set_loop(N).~n"),
-    format("loop_create(N) :- ( between(1, N, _), bench_counter :: create(I, none), I :: destroy, fail ; true ).~n~n").
+    format("loop_create(N) :- ( between(1, N, _), bench_counter :: create(I, none), I :: destroy, fail ; true ).~n"),
+    format(":- dynamic bench_cell/1.~nbench_cell(0).~n"),
+    format("loop_replace_fact(N) :- ( between(1, N, I), bench_cell(Old), asserta(bench_cell(I)), once(retract(bench_cell(Old))), fail ; true ).~n~n").
 
 depth_classes(MaxDepth) :-
     format("class(bd_1, object, [v1 = 1]).~nmethod(ping).~n"),
@@ -161,12 +166,31 @@ report(Basics, DepthResults, WidthResults) :-
              Ratio is Ns / Plain,
              format("~w~t~44|~t~1f~56|~t~1f~68|~t~2f~80|~n", [Label, Ns, Net, Ratio])
            )),
+    result_ns(Basics, get_msg, Get),
+    result_ns(Basics, set_msg, Set),
+    result_ns(Basics, create, Create),
+    result_ns(Basics, replace, Replace),
     GrossRatio is Seq / Plain,
     NetRatio is (Seq - Loop) / max(Plain - Loop, 1.0e-9),
-    format("~nSEQ send / plain call: ~2fx with the loop, ~2fx net of it (target: <= 2x)~n",
-           [GrossRatio, NetRatio]),
+    SetRatio is Set / Get,
+    WriteFloor is (Get + Replace - Loop) / Get,
+    CreateRatio is Create / Get,
+    nl,
+    target('SEQ send / plain call', GrossRatio, 1.5),
+    format("    (~2fx net of the loop)~n", [NetRatio]),
+    target('set_val/2 / get_val/2 message', SetRatio, 3),
+    format("    (a write replaces a fact, ~1f ns net here: no write costs less than ~2fx a read)~n",
+           [Replace - Loop, WriteFloor]),
+    target('create + destroy / get_val/2 message', CreateRatio, 40),
     variation_table('class depth (method defined at the root)', 'depth', DepthResults),
     variation_table('class width (sibling classes, one instance each)', 'width', WidthResults).
+
+target(Label, Ratio, Limit) :-
+    (   Ratio =< Limit
+    ->  Verdict = met
+    ;   Verdict = 'not met'
+    ),
+    format("~w: ~2fx (target: <= ~wx, ~w)~n", [Label, Ratio, Limit, Verdict]).
 
 variation_table(Title, Column, Results) :-
     Results = [result(_, _, First)|_],

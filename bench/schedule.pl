@@ -2,6 +2,7 @@
 
     swipl -p library=prolog bench/schedule.pl            quick: every 3rd graph
     swipl -p library=prolog bench/schedule.pl -- --full  all 90 graphs
+    swipl -p library=prolog bench/schedule.pl -- --versus cpsat
 
     For the 50-task random graphs on 2, 4, 8 and 16 processors and for
     robot.stg, every algorithm runs on every instance: list scheduling
@@ -13,14 +14,28 @@
     algorithm proves optimal, how many published-open instances it closes,
     and the time per instance.  Writes out/bench/schedule.txt and
     out/bench/schedule.svg.
+
+    --versus cpsat runs exact and the CP-SAT model of
+    bench/lib/cpsat_schedule.py (OR-Tools, 2 workers) with the same time
+    limit (--limit=S, default 10) one after the other on the same
+    instances: the published-open instances of the 50- and 100-task
+    graphs and robot.stg (--instances=all takes every 50- and 100-task
+    instance).  It prints the lengths, bounds, proofs and times of both
+    side by side, counts where exact is longer and what each proves, and
+    writes out/bench/schedule_versus_cpsat.txt (with --instances=all
+    schedule_versus_cpsat_all.txt).  The Python is the one of the
+    checkout's .venv (make bench installs ortools there), else python3;
+    without ortools only exact runs.
 */
 
+:- use_module(library(aggregate)).
 :- use_module(library(apply)).
 :- use_module(library(csv)).
 :- use_module(library(filesex)).
 :- use_module(library(lists)).
 :- use_module(library(main)).
 :- use_module(library(option)).
+:- use_module(library(process)).
 :- use_module(library(proloop/schedule)).
 :- use_module(library(proloop/svg)).
 :- use_module(lib/bench_report).
@@ -34,7 +49,20 @@
    assertz(user:file_search_path(proloop_root, Root)).
 
 main(Argv) :-
-    argv_options(Argv, _, Options),
+    argv_options(Argv, Positional, Options),
+    (   versus_cpsat(Positional, Options)
+    ->  versus_main(Options)
+    ;   standard_main(Options)
+    ).
+
+versus_cpsat(Positional, Options) :-
+    (   option(versus(cpsat), Options)
+    ->  true
+    ;   option(versus(true), Options),
+        Positional == [cpsat]
+    ).
+
+standard_main(Options) :-
     (   option(full(true), Options)
     ->  Mode = full, Every = 1
     ;   Mode = quick, Every = 3
@@ -66,8 +94,8 @@ main(Argv) :-
 %   optimal.csv, every Every-th 50-task graph, and all robot.stg rows.
 
 instances(Every, Instances) :-
-    absolute_file_name(proloop_root('data/stg/optimal.csv'), Csv, [access(read)]),
-    csv_read_file(Csv, [_|Rows]),
+    published_rows(Rows0),
+    exclude(hundred_task_row, Rows0, Rows),
     findall(File, ( member(row(File, _, _, _), Rows),
                     sub_atom(File, 0, _, _, '50/') ), Files0),
     sort(Files0, Files),
@@ -80,6 +108,13 @@ instances(Every, Instances) :-
                   file_name_extension(Set, _, Base)
               ) ),
             Instances).
+
+hundred_task_row(row(File, _, _, _)) :-
+    sub_atom(File, 0, _, _, '100/').
+
+published_rows(Rows) :-
+    absolute_file_name(proloop_root('data/stg/optimal.csv'), Csv, [access(read)]),
+    csv_read_file(Csv, [_|Rows]).
 
 instance_group(Instances, group(Set, P)) :-
     member(inst(Set, _, P, _, _), Instances).
@@ -276,3 +311,192 @@ share(What, Rows, P, A, Share) :-
         )
     ;   Share = 0
     ).
+
+
+                 /*******************************
+                 *        EXACT VERSUS CP-SAT   *
+                 *******************************/
+
+versus_main(Options) :-
+    option(limit(Limit), Options, 10),
+    option(instances(Which), Options, open),
+    must_be(oneof([open, all]), Which),
+    versus_instances(Which, Instances),
+    length(Instances, N),
+    python(Python),
+    (   ortools_importable(Python)
+    ->  Solvers = [exact, cpsat]
+    ;   Solvers = [exact],
+        format("ortools is not importable by ~w: exact runs alone~n", [Python])
+    ),
+    format("Exact versus CP-SAT, ~w instances (~d), ~w s each~n", [Which, N, Limit]),
+    findall(V,
+            ( member(Instance, Instances),
+              versus_instance(Instance, Solvers, Python, Limit, V) ),
+            Versus),
+    (   Which == open
+    ->  Name = 'schedule_versus_cpsat.txt'
+    ;   Name = 'schedule_versus_cpsat_all.txt'
+    ),
+    directory_file_path('out/bench', Name, Relative),
+    absolute_file_name(proloop_root(Relative), File),
+    nl,
+    print_report(File, print_versus(Which, Limit, Solvers, Versus)),
+    format("Wrote ~w~n", [File]).
+
+%   versus_instances(+Which, -Instances): the inst/5 terms of the
+%   published-open 50- and 100-task instances and of robot.stg, or of
+%   every 50- and 100-task instance.
+
+versus_instances(Which, Instances) :-
+    published_rows(Rows),
+    findall(inst(Set, File, P, Lo, Hi),
+            ( member(row(File, P, Lo, Hi), Rows),
+              instance_set(File, Set),
+              (   Which == all
+              ->  Set \== robot
+              ;   ( Lo < Hi ; Set == robot )
+              ) ),
+            Instances).
+
+instance_set(File, Set) :-
+    (   sub_atom(File, Before, _, _, '/')
+    ->  sub_atom(File, 0, Before, _, Set)
+    ;   file_name_extension(Set, _, File)
+    ).
+
+python(Python) :-
+    absolute_file_name(proloop_root('.venv/bin/python'), Venv),
+    (   exists_file(Venv)
+    ->  Python = Venv
+    ;   absolute_file_name(path(python3), Python, [access(execute)])
+    ).
+
+ortools_importable(Python) :-
+    catch(( process_create(Python, ['-c', 'import ortools.sat.python.cp_model'],
+                           [stdout(null), stderr(null), process(Pid)]),
+            process_wait(Pid, exit(0)) ),
+          _, fail).
+
+%   versus_instance(+Inst, +Solvers, +Python, +Limit, -Versus): Versus is
+%   v(Inst, Exact, CpSat) with each result r(Length, Bound, Status,
+%   Seconds), CpSat `none` when it did not run.
+
+versus_instance(inst(Set, File, P, Lo, Hi), Solvers, Python, Limit,
+                v(inst(Set, File, P, Lo, Hi), Exact, CpSat)) :-
+    absolute_file_name(proloop_root(data/stg/File), Path, [access(read)]),
+    read_stg(Path, Problem),
+    garbage_collect,
+    get_time(T0),
+    schedule(Problem, P, schedule(Length, Lower, Status, _),
+             [algorithm(exact), time_limit(Limit)]),
+    get_time(T1),
+    Seconds is T1 - T0,
+    Exact = r(Length, Lower, Status, Seconds),
+    (   memberchk(cpsat, Solvers)
+    ->  cpsat(Python, Path, P, Limit, CpSat)
+    ;   CpSat = none
+    ),
+    format("  ~w P=~w: exact ~w, cpsat ~w~n", [File, P, Exact, CpSat]),
+    flush_output.
+
+cpsat(Python, Path, P, Limit, r(Length, Bound, Status, Seconds)) :-
+    absolute_file_name(proloop_root('bench/lib/cpsat_schedule.py'), Script,
+                       [access(read)]),
+    setup_call_cleanup(
+        process_create(Python, [Script, Path, P, Limit, 2],
+                       [stdout(pipe(Out)), process(Pid)]),
+        read_term(Out, Term, []),
+        close(Out)),
+    process_wait(Pid, Exit),
+    (   Exit == exit(0),
+        Term = cpsat(Length, Bound, Status, Seconds)
+    ->  true
+    ;   throw(error(cpsat_failed(Path, P, Exit), _))
+    ).
+
+%   A length compares as `shorter`, `equal` or `longer` than CP-SAT's;
+%   a CP-SAT run without a schedule counts as longer than any.
+
+compare_length(r(L1, _, _, _), r(L2, _, _, _), Verdict) :-
+    (   L2 < 0
+    ->  Verdict = shorter
+    ;   L1 < L2
+    ->  Verdict = shorter
+    ;   L1 =:= L2
+    ->  Verdict = equal
+    ;   Verdict = longer
+    ).
+
+print_versus(Which, Limit, Solvers, Versus) :-
+    format("Exact scheduler versus CP-SAT (OR-Tools, 2 workers), ~w s each, ~w instances~n",
+           [Limit, Which]),
+    format("published: best lower bound..best known length; per solver length/bound, \c
+            * = proven optimal, seconds~n"),
+    format("~w~t~18|~w~t~22|~w~t~33|~w~t~46|~w~t~54|~w~t~67|~w~t~75|~w~n",
+           [graph, 'P', published, exact, s, 'cp-sat', s, 'exact is']),
+    forall(member(v(inst(_, File, P, Lo, Hi), Exact, CpSat), Versus),
+           ( result_text(Exact, ET, ES),
+             (   CpSat == none
+             ->  CT = '-', CS = '-', Verdict = '-'
+             ;   result_text(CpSat, CT, CS),
+                 compare_length(Exact, CpSat, Verdict)
+             ),
+             format("~w~t~18|~w~t~22|~w..~w~t~33|~w~t~46|~w~t~54|~w~t~67|~w~t~75|~w~n",
+                    [File, P, Lo, Hi, ET, ES, CT, CS, Verdict]) )),
+    nl,
+    findall(Set, member(v(inst(Set, _, _, _, _), _, _), Versus), Sets0),
+    sort(Sets0, Sets),
+    forall(member(Set, Sets), versus_summary(Set, Solvers, Versus)),
+    (   memberchk(cpsat, Solvers)
+    ->  versus_summary(all, Solvers, Versus),
+        versus_target(Versus)
+    ;   true
+    ).
+
+result_text(r(Length, Bound, Status, Seconds), Text, Time) :-
+    (   Status == optimal
+    ->  format(atom(Text), '~w*', [Length])
+    ;   Length < 0
+    ->  format(atom(Text), 'none/~w', [Bound])
+    ;   format(atom(Text), '~w/~w', [Length, Bound])
+    ),
+    format(atom(Time), '~2f', [Seconds]).
+
+versus_summary(Set, Solvers, Versus0) :-
+    (   Set == all
+    ->  Versus = Versus0
+    ;   include(in_set(Set), Versus0, Versus)
+    ),
+    length(Versus, N),
+    aggregate_all(count, member(v(_, r(_, _, optimal, _), _), Versus), ExactProved),
+    aggregate_all(sum(S), member(v(_, r(_, _, _, S), _), Versus), ExactTime),
+    (   memberchk(cpsat, Solvers)
+    ->  aggregate_all(count, member(v(_, _, r(_, _, optimal, _)), Versus), CpProved),
+        aggregate_all(sum(S), member(v(_, _, r(_, _, _, S)), Versus), CpTime),
+        verdict_count(longer, Versus, Longer),
+        verdict_count(shorter, Versus, Shorter),
+        format("~w: ~d instances; exact longer on ~d, shorter on ~d; proves ~d vs ~d; \c
+                time ~1f s vs ~1f s~n",
+               [Set, N, Longer, Shorter, ExactProved, CpProved, ExactTime, CpTime])
+    ;   format("~w: ~d instances; exact proves ~d in ~1f s~n",
+               [Set, N, ExactProved, ExactTime])
+    ).
+
+in_set(Set, v(inst(Set, _, _, _, _), _, _)).
+
+verdict_count(Verdict, Versus, Count) :-
+    aggregate_all(count,
+                  ( member(v(_, Exact, CpSat), Versus),
+                    compare_length(Exact, CpSat, Verdict) ),
+                  Count).
+
+%   The target: exact is never longer than CP-SAT and proves at least as
+%   many instances optimal.
+
+versus_target(Versus) :-
+    verdict_count(longer, Versus, Longer),
+    aggregate_all(count, member(v(_, r(_, _, optimal, _), _), Versus), ExactProved),
+    aggregate_all(count, member(v(_, _, r(_, _, optimal, _)), Versus), CpProved),
+    verdict(( Longer =:= 0, ExactProved >= CpProved ), Verdict),
+    format("target, exact never longer and proving at least as many: ~w~n", [Verdict]).

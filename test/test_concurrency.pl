@@ -303,6 +303,42 @@ test(create_destroy_cycle_leaves_nothing_behind) :-
     assertion(Threads =< Threads0),
     assertion(Facts =< Facts0).
 
+%   Threads send a failing method at the same time to a fresh object,
+%   whose dispatch clause the first of them makes: each send fails, and
+%   the method runs once for each.
+test(first_sends_of_a_failing_method) :-
+    forall(between(1, 50, _),
+           ( fresh_worker(tc_refusing),
+             findall(T, ( between(1, 4, _),
+                          thread_create(\+ tc_refusing :: refuse_counted, T, []) ), Ts),
+             maplist([T]>>thread_join(T, true), Ts),
+             tc_refusing :: get_val(count, Runs),
+             tc_refusing :: destroy,
+             assertion(Runs == 4) )).
+
+%   Writes that meet the destruction of their object leave no value for
+%   the next object of that name.
+test(writes_meeting_destruction_leave_nothing) :-
+    forall(between(1, 200, _),
+           ( fresh_worker(tc_written),
+             findall(W, ( between(1, 2, _), thread_create(keep_writing(tc_written), W, []) ), Ws),
+             eventually(( tc_written :: get_val(count, C), C > 0 ), 10),
+             tc_written :: destroy,
+             maplist([W]>>thread_join(W, true), Ws),
+             fresh_worker(tc_written),
+             findall(V, inst(tc_written, count, V), Values),
+             tc_written :: destroy,
+             assertion(Values == [0]) )).
+
+%   Writes until the object has gone.
+keep_writing(Name) :-
+    catch(keep_writing(Name, 1), error(existence_error(_, _), _), true).
+
+keep_writing(Name, I) :-
+    Name :: set_val(count, I),
+    I1 is I + 1,
+    keep_writing(Name, I1).
+
 :- end_tests(object_lifecycle).
 
 :- begin_tests(wait_for_graph).
@@ -416,6 +452,16 @@ test(running_method_cancelled_with_cleanup,
                   thread_get_message(ended(E)),
                   thread_join(T, _) )),
     journal(Cleaned).
+
+%   Taking the clauses of a receiver out of the dispatch predicates
+%   leaves the stop in front of the clauses of the others.
+test(stop_outlives_a_destruction, [cleanup(reset_emergency_stop), true(E == proloop_stopped)]) :-
+    cw_1 :: echo(x, _),
+    fresh_worker(tc_stopping),
+    tc_stopping :: echo(x, _),
+    emergency_stop,
+    proloop_objects:destroy_instance(tc_stopping),
+    catch(cw_1 :: echo(y, _), E, true).
 
 test(new_messages_refused, [cleanup(reset_emergency_stop)]) :-
     emergency_stop,

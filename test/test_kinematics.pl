@@ -177,6 +177,61 @@ test(partial_list, [throws(error(instantiation_error, _))]) :-
 test(bad_element, [throws(error(domain_error(rvm1_pose, joints(1,2,3,4,5)), _))]) :-
     rvm1_backward_batch([pose(300, 0, 100, -90, 0), joints(1, 2, 3, 4, 5)], _).
 
+%   A batch long enough to be split over the cores, of a length that is
+%   no multiple of the runs it is split into, with unreachable poses mixed
+%   in.
+
+long_batch(Poses) :-
+    numlist(1, 9999, Is),
+    maplist(long_batch_pose, Is, Poses).
+
+long_batch_pose(I, Pose) :-
+    (   I mod 7 =:= 0
+    ->  Pose = pose(3000, 0, 0, 0, 0)
+    ;   X is 150 + (I mod 300),
+        Roll is I mod 360 - 180,
+        Pose = pose(X, 100, 50, -90, Roll)
+    ).
+
+test(long_batch_matches) :-
+    long_batch(Poses),
+    rvm1_backward_batch(Poses, Batch),
+    maplist(single_solution, Poses, Single),
+    assertion(Batch == Single),
+    assertion(memberchk(unreachable, Batch)).
+
+test(long_batch_answer_checked_to_the_end, [fail]) :-
+    long_batch(Poses),
+    length(Poses, N),
+    Before is N - 1,
+    length(Prefix, Before),
+    append(Prefix, [unreachable], Solutions),
+    rvm1_backward_batch(Poses, Solutions).
+
+test(long_batch_answer_given) :-
+    long_batch(Poses),
+    rvm1_backward_batch(Poses, Solutions),
+    rvm1_backward_batch(Poses, Solutions).
+
+test(bad_element_late_in_a_long_batch,
+     [throws(error(domain_error(rvm1_pose, foo), _))]) :-
+    long_batch(Poses0),
+    append(Front, [_|Back], Poses0),
+    length(Front, 9000),
+    !,
+    append(Front, [foo|Back], Poses),
+    rvm1_backward_batch(Poses, _).
+
+test(nan_late_in_a_long_batch, [error(domain_error(finite_float, _))]) :-
+    long_batch(Poses0),
+    X is nan,
+    append(Poses0, [pose(300, X, 200, -90, 0)], Poses),
+    rvm1_backward_batch(Poses, _).
+
+test(cyclic_list, [throws(error(type_error(list, _), _))]) :-
+    Poses = [pose(300, 0, 100, -90, 0)|Poses],
+    rvm1_backward_batch(Poses, _).
+
 single_solution(Pose, Solution) :-
     (   rvm1_backward_all(Pose, [Solution|_])
     ->  true

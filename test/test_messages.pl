@@ -6,6 +6,7 @@
 :- use_module(library(lists)).
 :- use_module(library(proloop)).
 :- use_module(programs/cell_robots).
+:- use_module(programs/method_clauses).
 
 deterministic(Goal) :-
     call_cleanup(Goal, Det = true),
@@ -244,7 +245,7 @@ body(Head, Body) :-
     clause(Head, Body).
 
 test(known_message_compiles_to_dispatch, [true(Call = proloop_dispatch:_)]) :-
-    body(probe_known(_), (Call *-> true ; _)).
+    body(probe_known(_), (Call *-> var(_) ; _)).
 test(unknown_receiver_checked_at_run_time) :-
     body(probe_receiver(_, _), (atom(_) -> _ ; _)).
 test(list_compiles_to_conjunction) :-
@@ -270,3 +271,45 @@ test(concurrent_senders) :-
     maplist([Id]>>thread_join(Id, true), Ids).
 
 :- end_tests(send_threads).
+
+%   A dispatch clause runs the method's only clause in place, or calls
+%   the method: either way a send behaves as a call of the method.
+:- begin_tests(method_clauses).
+
+test(repeated_head_variable_fails_on_other_arguments, [fail]) :-
+    mc_probe :: match(a, b).
+test(repeated_head_variable_binds, [true(X == a)]) :-
+    mc_probe :: match(a, X).
+test(repeated_head_variable_run_time, [true(X == a)]) :-
+    run_time(mc_probe, match(a, X)).
+test(fact_method_deterministic) :-
+    deterministic(mc_probe :: match(a, a)).
+test(cut_commits_the_method, [true(Xs == [1])]) :-
+    findall(X, mc_probe :: first(X), Xs).
+test(nondeterministic_method, [true(Xs == [a, b, c])]) :-
+    findall(X, mc_probe :: each(X), Xs).
+test(nondeterministic_method_run_time, [true(Xs == [a, b, c])]) :-
+    findall(X, run_time(mc_probe, each(X)), Xs).
+test(self_is_each_receiver, [cleanup(tm_second :: destroy), true(W1-W2 == mc_probe-tm_second)]) :-
+    mc_probe :: who(W1),
+    mc_thing :: create(tm_second, none),
+    tm_second :: who(W2).
+test(variables_of_each_receiver, [cleanup(tm_labelled :: destroy), true(L1-L2 == thing-other)]) :-
+    mc_thing :: create(tm_labelled, none),
+    tm_labelled :: set_val(label, other),
+    mc_probe :: labelled(L1),
+    tm_labelled :: labelled(L2).
+test(large_method, [true(L == [t, w, e, l, v, e])]) :-
+    mc_probe :: spelled(twelve, L).
+test(clause_added_after_a_send) :-
+    sent_while_loading(grows(1), true),
+    sent_while_loading(grows(2), true),
+    mc_probe :: grows(1),
+    mc_probe :: grows(2).
+test(destroyed_receiver_unknown_after_a_send, [error(existence_error(object, tm_short), _)]) :-
+    mc_thing :: create(tm_short, none),
+    tm_short :: match(a, _),
+    tm_short :: destroy,
+    tm_short :: match(a, _).
+
+:- end_tests(method_clauses).

@@ -137,6 +137,23 @@ concurrent_fresh_names(Threads, PerThread, All) :-
     message_queue_destroy(Queue),
     append(Lists, All).
 
+test(fresh_numbers_grow_and_differ_across_threads, [true(Distinct-Growing == 600-true)]) :-
+    message_queue_create(Queue),
+    findall(Id,
+            ( between(1, 3, _),
+              thread_create(( length(Ns, 200),
+                              maplist([N]>>fresh_number(tn_counter, N), Ns),
+                              thread_send_message(Queue, numbers(Ns)) ), Id, [])
+            ),
+            Ids),
+    maplist(thread_join, Ids),
+    findall(Ns, ( member(_, Ids), thread_get_message(Queue, numbers(Ns)) ), Lists),
+    message_queue_destroy(Queue),
+    append(Lists, All),
+    sort(All, Unique),
+    length(Unique, Distinct),
+    (   forall(member(Ns, Lists), sort(Ns, Ns)) -> Growing = true ; Growing = false ).
+
 try_register(Name, Queue) :-
     catch(( register_name(Name, class, local),
             thread_send_message(Queue, won)

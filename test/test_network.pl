@@ -351,9 +351,10 @@ test(no_network_no_time) :-
 test(closing_restores_direct_calls) :-
     with_network(ring(3), [], _, true),
     nn_node :: create(tn_direct, none),
-    call_cleanup(( clause(proloop_dispatch:'echo/2'(tn_direct, _), Body) ),
+    call_cleanup(( tn_direct :: echo(z, _),
+                   clause(proloop_dispatch:'echo/2'(tn_direct, _, _, _), Body) ),
                  tn_direct :: destroy),
-    assertion(Body \= proloop_network:_).
+    assertion(Body \= (proloop_network:_ *-> _ ; _)).
 
 :- end_tests(network_operators).
 

@@ -6,6 +6,11 @@
 :- use_module(library(lists)).
 :- use_module(library(pairs)).
 :- use_module(library(proloop/schedule)).
+:- use_module(library(proloop/task_graph), [problem_graph/2]).
+:- use_module(library(proloop/schedule/model), [search_context/4]).
+:- use_module(library(proloop/schedule/list), [list_schedule/3]).
+:- use_module(library(proloop/schedule/improve), [new_walk/3, improve_incumbent/5]).
+:- use_module(library(proloop/schedule/propagation), [deadline_bound/5, new_shaving/1, shaved_bound/6]).
 :- use_module(library(proloop/bestfirst), [bestfirst/0, bestfirst_schedule/4]).
 :- use_module(library(proloop/gantt),
               [write_allocation/2, read_allocation/2, check_allocation/3]).
@@ -100,6 +105,29 @@ test(never_above_optimum) :-
              ->  assertion(B =< Lower)
              ;   true
              ) )).
+
+%   In a dense layered graph a task waits for a whole layer of more
+%   tasks than processors: 14 tasks on 8 processors take two rounds, and
+%   the heads strengthened by that load lift the bound from the critical
+%   path (32) and work/P (34) to the optimum, 42.
+test(layered_load_heads, [B == 42]) :-
+    stg('50/rand0110.stg', Problem),
+    schedule_lower_bound(Problem, 8, B).
+
+test(open_instances_below_best_known) :-
+    forall(( published(Graph, P, Lower, Upper), Lower < Upper ),
+           ( stg(Graph, Problem),
+             schedule_lower_bound(Problem, P, B),
+             assertion(B =< Upper) )).
+
+%   Layered random problems, each task after most of the layer before:
+%   the bound never passes the optimum.
+test(load_heads_never_above_optimum, forall(between(1, 30, Seed))) :-
+    layered_problem(Seed, Problem),
+    P is 2 + Seed mod 2,
+    schedule_lower_bound(Problem, P, B),
+    brute_force(Problem, P, Best),
+    assertion(B =< Best).
 
 test(bad_processors, [error(type_error(positive_integer, 0))]) :-
     schedule_lower_bound(problem([], []), 0, _).
@@ -254,6 +282,15 @@ place(Tasks, Precs, Free0, Done, Length) :-
     nth1(Proc, Free, End, Others),
     place(Rest, Precs, Free, [T-End|Done], Length).
 
+layered_problem(Seed, problem(Tasks, Precs)) :-
+    set_random(seed(Seed)),
+    Layers = [[1, 2, 3], [4, 5], [6]],
+    findall(task(I, D), ( member(L, Layers), member(I, L), random_between(1, 6, D) ), Tasks),
+    findall(prec(A, B),
+            ( nextto(L1, L2, Layers), member(A, L1), member(B, L2),
+              random(X), X < 0.8 ),
+            Precs).
+
 random_problem(Seed, N, problem(Tasks, Precs)) :-
     set_random(seed(Seed)),
     findall(task(I, D), ( between(1, N, I), random_between(1, 6, D) ), Tasks),
@@ -293,6 +330,68 @@ test(robot_exact, forall(member(P-Opt, [2-1242, 3-843, 4-658, 5-569, 8-569]))) :
 test(deadline_propagation_closes_robot_4, [Lower-Status == 658-optimal]) :-
     stg('robot.stg', Problem),
     schedule(Problem, 4, schedule(_, Lower, Status, _), [algorithm(best_first), time_limit(60)]).
+
+%   valid_starts(+Context, +Starts, +Length): the Task-Start pairs of a
+%   local search start every task once, after its predecessors, with at
+%   most P tasks running at any time, and end by Length.
+
+valid_starts(Context, Starts, Length) :-
+    Context = ctx(P, N, Times, _, _, _, _, _, _, _, graph(_, _, _, Preds, _, _, _, _)),
+    msort(Starts, Sorted),
+    findall(I, member(I-_, Sorted), Tasks),
+    numlist(1, N, Tasks),
+    forall(( member(I-S, Starts), arg(I, Preds, Ps), member(J, Ps) ),
+           ( memberchk(J-SJ, Starts), arg(J, Times, DJ), SJ + DJ =< S )),
+    forall(( member(I-S, Starts), arg(I, Times, D), D > 0 ),
+           ( S + D =< Length,
+             aggregate_all(count,
+                           ( member(J-SJ, Starts), arg(J, Times, DJ), DJ > 0,
+                             SJ =< S, S < SJ + DJ ),
+                           Running),
+             Running =< P )).
+
+stg_context(Graph, P, Context) :-
+    stg(Graph, Problem),
+    problem_graph(Problem, G),
+    search_context(G, P, cp_misf, Context).
+
+%   The CP/MISF list schedule of 50/rand0094 on 8 processors is 52; the
+%   local search, without a time limit, reaches the optimum 51.
+test(local_search_reaches_optimum, [Length0-Length == 52-51]) :-
+    stg_context('50/rand0094.stg', 8, Context),
+    list_schedule(Context, Length0, Starts),
+    Incumbent = incumbent(Length0, Starts),
+    new_walk(incumbent, 1, Walk),
+    improve_incumbent(Context, 51, inf, Walk, Incumbent),
+    Incumbent = incumbent(Length, Starts1),
+    valid_starts(Context, Starts1, Length).
+
+%   With task times a thousand times those of robot.stg the total work
+%   is too large for a profile of time slots: the local search places
+%   the tasks in a list of steps instead, and only ever shortens.
+test(local_search_long_times) :-
+    stg('robot.stg', problem(Tasks0, Precs)),
+    findall(task(N, T), ( member(task(N, T0), Tasks0), T is T0 * 1000 ), Tasks),
+    Problem = problem(Tasks, Precs),
+    problem_graph(Problem, G),
+    search_context(G, 3, cp_misf, Context),
+    list_schedule(Context, Length0, Starts),
+    Incumbent = incumbent(Length0, Starts),
+    get_time(Now),
+    Stop is Now + 0.5,
+    new_walk(incumbent, 1, Walk),
+    improve_incumbent(Context, 0, Stop, Walk, Incumbent),
+    Incumbent = incumbent(Length, Starts1),
+    assertion(Length =< Length0),
+    valid_starts(Context, Starts1, Length).
+
+%   On 50/rand0178 at 8 processors propagation stops at the root bound
+%   58; shaving refutes 58, proving the schedule of 59 optimal.
+test(shaving_refutes_what_propagation_leaves, [B1-B2 == 58-59]) :-
+    stg_context('50/rand0178.stg', 8, Context),
+    deadline_bound(Context, 58, 59, inf, B1),
+    new_shaving(Shaving),
+    shaved_bound(Context, B1, 59, inf, Shaving, B2).
 
 test(stg_exact, forall(member(Graph-P, ['50/rand0000.stg'-2, '50/rand0002.stg'-2,
                                         '50/rand0030.stg'-4]))) :-

@@ -5,13 +5,14 @@
             sync_activation/1,          % :Goal
             activation_result/3,        % :Goal, ?Template, -Result
             close_mailbox/1,            % +Receiver
+            close_mailboxes/1,          % +Receivers
             cancel_all_mailboxes/1      % +Reason
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(deadline).
-:- use_module(names, [name_entry/3, remote_name/2]).
+:- use_module(names, [name_entry/3, remote_name/2, fresh_number/2]).
 :- use_module(dispatch, [receiver_error/3]).
 :- use_module(critical, [begin_wait/1]).
 
@@ -65,11 +66,15 @@ scans.
 % number goes back to its start.  So a range never has holes, and the
 % numbers stay small.
 %
+% Non-backtrackable global variable '$proloop_requests': the outstanding
+% lists of the thread, an array whose argument Local+1 is r(Id, Queue,
+% Receiver, Thread, Job) for the list Local, posted as request Id to the
+% mailbox Queue of Receiver, served by Thread, with a copy of its Job; a
+% free argument is unbound or `free`.  The array is changed in place
+% with nb_setarg/3 and doubles when a list needs an argument beyond it,
+% so a post costs the same however many lists are outstanding.
+%
 % Thread-local:
-%   - request_(Local, Id, Queue, Receiver, Thread): the outstanding list
-%     Local, posted as request Id to the mailbox Queue of Receiver, served
-%     by Thread.  Asserted newest first, so that the lists to one queue
-%     come newest first.
 %   - parked_(Local, Record): the answer of list Local, received or
 %     computed before the sync that settles it (by an inner activation's
 %     sync, or by a sync that was interrupted).  The term Id-Result is in
@@ -83,16 +88,16 @@ scans.
 % from that of a list settled before under the same number.
 
 :- thread_local
-    request_/5,
     parked_/2.
 
 % Shared:
 %   - mailbox_(Receiver, Queue, Thread): the mailbox of Receiver.
-%   - queued_(Id, Queue, ReplyTo, Job): a list not yet taken.  It is run
-%     by whoever retracts it first: the mailbox thread, or its sender
-%     taking it back.  Only the mailbox thread ever reads its queue: a
-%     second reader of a queue with a waiting reader can block in
-%     SWI-Prolog 9.0.4.
+%   - queued_(Id, Queue, ReplyTo): a list not yet taken, whose job travels
+%     in the message request(Id, Job) of Queue.  It is run by whoever
+%     retracts it first: the mailbox thread, or its sender taking it back
+%     (with its own copy of the job).  Only the mailbox thread ever reads
+%     its queue: a second reader of a queue with a waiting reader can
+%     block in SWI-Prolog 9.0.4.
 %   - running_(Queue, Id): the thread of Queue is running request Id, or
 %     about to take it.  A list is queued or running until its answer
 %     goes, which is what the wait-for graph relies on.
@@ -101,15 +106,71 @@ scans.
 
 :- dynamic
     mailbox_/3,
-    queued_/4,
+    queued_/3,
     running_/2,
     awaiting_/4.
 
+% The counters and flags in global variables are small integers and
+% atoms, which nb_linkval/2 stores as they are: nothing to copy.
 counter(Name, Value) :-
     (   nb_current(Name, Value0)
     ->  Value = Value0
     ;   Value = 0
     ).
+
+record_request(Local, Request) :-
+    I is Local + 1,
+    (   nb_current('$proloop_requests', Requests),
+        arg(I, Requests, _)
+    ->  nb_setarg(I, Requests, Request)
+    ;   grow_requests(I, Requests),
+        nb_setarg(I, Requests, Request)
+    ).
+
+grow_requests(I, Requests) :-
+    (   nb_current('$proloop_requests', Old)
+    ->  Old =.. [requests|Kept]
+    ;   Kept = []
+    ),
+    length(Kept, Size0),
+    Size is max(16, max(I, 2 * Size0)),
+    Extra is Size - Size0,
+    length(Free, Extra),
+    append(Kept, Free, Arguments),
+    New =.. [requests|Arguments],
+    nb_setval('$proloop_requests', New),
+    nb_getval('$proloop_requests', Requests).
+
+%   request(?Local, ?Id, ?Queue, ?Receiver, ?Thread, ?Job) is nondet:
+%   an outstanding list of this thread, newest first.  Job is the
+%   stored copy: whoever runs it copies it again.
+
+request(Local, Id, Queue, Receiver, Thread, Job) :-
+    nb_current('$proloop_requests', Requests),
+    (   integer(Local)
+    ->  I is Local + 1,
+        arg(I, Requests, Request),
+        nonvar(Request)
+    ;   counter('$proloop_next', Next),
+        newest_first(Next, Requests, Local, Request)
+    ),
+    Request = r(Id, Queue, Receiver, Thread, Job).
+
+newest_first(Next, Requests, Local, Request) :-
+    Next > 0,
+    Last is Next - 1,
+    (   arg(Next, Requests, Request0),
+        nonvar(Request0),
+        Request0 \== free,
+        Local = Last,
+        Request = Request0
+    ;   newest_first(Last, Requests, Local, Request)
+    ).
+
+forget_request(Local) :-
+    nb_getval('$proloop_requests', Requests),
+    I is Local + 1,
+    nb_setarg(I, Requests, free).
 
 templates(Templates) :-
     (   nb_current('$proloop_templates', Templates0),
@@ -126,8 +187,8 @@ fresh_templates :-
 %   Posts Goal to the mailbox of Receiver and records it as outstanding
 %   for the calling sender.  The mailbox runs a copy of Template-Goal
 %   once; the next sync/0 unifies Template with the instantiated copy
-%   (or fails, or raises, as Goal did).  A Goal that cannot be copied (a
-%   cyclic term) raises before anything is posted.
+%   (or fails, or raises, as Goal did).  Template and Goal are copied as
+%   they are posted, cyclic terms too.
 %
 %   @error existence_error(object, Receiver) if Receiver has gone
 
@@ -142,30 +203,46 @@ post(Receiver, Template, Goal) :-
 % takes, so no list reaches a mailbox that is closing.
 post_request(Receiver, Me, Job, Local, Id) :-
     counter('$proloop_next', Local),
-    flag(proloop_request, Id, Id + 1),
-    with_mutex(proloop_mailbox,
-               ( mailbox(Receiver, Job, Queue, Thread),
-                 assertz(queued_(Id, Queue, reply(Me, Local), Job)),
-                 thread_send_message(Queue, request(Id)) )),
-    asserta(request_(Local, Id, Queue, Receiver, Thread)),
+    fresh_number(proloop_request, Id),
+    with_mutex(proloop_mailbox, queue_request(Receiver, reply(Me, Local), Id, Job, Queue, Thread)),
+    record_request(Local, r(Id, Queue, Receiver, Thread, Job)),
     Next is Local + 1,
-    nb_setval('$proloop_next', Next).
+    nb_linkval('$proloop_next', Next).
+
+queue_request(Receiver, ReplyTo, Id, Job, Queue, Thread) :-
+    mailbox(Receiver, Job, Queue, Thread),
+    assertz(queued_(Id, Queue, ReplyTo)),
+    thread_send_message(Queue, request(Id, Job)).
 
 % A mailbox is opened only for a receiver that exists: one opened after
 % its object was destroyed would never be closed.  The port of an
 % instance, port(Instance), lives as long as the instance.  An object a
 % live peer serves gets a mailbox here too, which sends its lists there
 % one after another; library(proloop/net) closes it with the session.
+%
+% The receiver is checked again once its mailbox is there: an object
+% destroyed meanwhile either finds the mailbox when it closes its
+% mailboxes (close_mailboxes/1), or is found gone here, and the mailbox
+% closed again.
 mailbox(Receiver, Template-_, Queue, Thread) :-
     (   mailbox_(Receiver, Queue0, Thread0)
     ->  Queue = Queue0,
         Thread = Thread0
-    ;   receiver_object(Receiver, Object),
-        (   name_entry(Object, _, _)
-        ;   remote_name(Object, _)
+    ;   receiver_exists(Receiver)
+    ->  open_mailbox(Receiver, Queue, Thread),
+        (   receiver_exists(Receiver)
+        ->  true
+        ;   close_open_mailboxes([Receiver]),
+            receiver_error(existence_error(object, Receiver), Receiver, Template)
         )
-    ->  open_mailbox(Receiver, Queue, Thread)
     ;   receiver_error(existence_error(object, Receiver), Receiver, Template)
+    ).
+
+receiver_exists(Receiver) :-
+    receiver_object(Receiver, Object),
+    (   name_entry(Object, _, _)
+    ->  true
+    ;   remote_name(Object, _)
     ).
 
 receiver_object(port(Instance), Object) :-
@@ -188,17 +265,17 @@ open_mailbox(Receiver, Queue, Thread) :-
 
 serve(Queue) :-
     thread_get_message(Queue, Message),
-    (   Message = request(Id)
-    ->  serve_request(Queue, Id),
+    (   Message = request(Id, Job)
+    ->  serve_request(Queue, Id, Job),
         serve(Queue)
     ;   Message == close
     ->  message_queue_destroy(Queue)
     ;   serve(Queue)
     ).
 
-serve_request(Queue, Id) :-
+serve_request(Queue, Id, Job) :-
     assertz(running_(Queue, Id)),
-    (   retract(queued_(Id, Queue, ReplyTo, Job))
+    (   retract(queued_(Id, Queue, ReplyTo))
     ->  run_list(Job, Result),
         retract(running_(Queue, Id)),
         answer(ReplyTo, Id, Result)
@@ -206,13 +283,16 @@ serve_request(Queue, Id) :-
     ).
 
 run_list(Template-Goal, Result) :-
-    catch(( nb_setval('$proloop_in_list', true),
-            activation_result(Goal, Template, Result0),
-            nb_setval('$proloop_in_list', false) ),
+    catch(cancellable_list(Goal, Template, Result0),
           Error,
-          ( nb_setval('$proloop_in_list', false),
+          ( nb_linkval('$proloop_in_list', false),
             Result0 = exception(Error) )),
     Result = Result0.
+
+cancellable_list(Goal, Template, Result) :-
+    nb_linkval('$proloop_in_list', true),
+    activation_result(Goal, Template, Result),
+    nb_linkval('$proloop_in_list', false).
 
 %   A sender that has gone cannot be answered; a problem it would have
 %   been told about is printed instead, never dropped.
@@ -234,15 +314,20 @@ answer(reply(Sender, Local), Id, Result) :-
 %   here, and their problems printed, so that no list outlives its job.
 
 activation_result(Goal, Template, Result) :-
-    counter('$proloop_next', Start),
-    catch(( sync_activation(Goal)
-          ->  Result0 = true(Template)
-          ;   Result0 = failed
-          ),
+    begin_activation(Outer, Start, Templates),
+    catch(activation_outcome(Goal, Outer, Template, Result0),
           Error,
-          Result0 = exception(Error)),
+          ( nb_linkval('$proloop_start', Outer),
+            Result0 = exception(Error) )),
+    b_setval('$proloop_templates', Templates),
     settle_abandoned(Start),
     Result = Result0.
+
+activation_outcome(Goal, Outer, Template, Result) :-
+    (   run_activation(Goal, Outer)
+    ->  Result = true(Template)
+    ;   Result = failed
+    ).
 
 settle_abandoned(Start) :-
     counter('$proloop_next', Next),
@@ -252,14 +337,14 @@ settle_abandoned(Start) :-
         templates(Templates),
         fresh_templates,
         setup_call_cleanup(
-            nb_setval('$proloop_start', Start),
+            nb_linkval('$proloop_start', Start),
             catch(( sync(infinite)
                   ->  true
                   ;   print_message(warning, proloop_mailbox(abandoned(failed)))
                   ),
                   Error,
                   print_message(warning, proloop_mailbox(abandoned(exception(Error))))),
-            nb_setval('$proloop_start', Outer)),
+            nb_linkval('$proloop_start', Outer)),
         b_setval('$proloop_templates', Templates)
     ).
 
@@ -276,8 +361,13 @@ settle_abandoned(Start) :-
 %   critical sections or other waits, for this sender
 
 sync :-
-    default_timeout(Timeout),
-    sync(Timeout).
+    counter('$proloop_start', Start),
+    counter('$proloop_next', End),
+    (   Start =:= End
+    ->  fresh_templates
+    ;   default_timeout(Timeout),
+        sync(Timeout)
+    ).
 
 %!  sync(+Timeout) is semidet.
 %
@@ -296,12 +386,15 @@ sync(Timeout) :-
         functor(Slots, results, Count),
         setup_call_catcher_cleanup(
             take_back(Start, End, Slots, Plan),
-            ( await_answers(Plan, Start, End, Slots, Deadline),
-              run_claimed(Plan, Start, Slots) ),
+            settle_plan(Plan, Start, End, Slots, Deadline),
             Catcher,
             keep_unsettled(Catcher, Plan, Start, Slots)),
         settle(Start, End, Slots)
     ).
+
+settle_plan(Plan, Start, End, Slots, Deadline) :-
+    await_answers(Plan, Start, End, Slots, Deadline),
+    run_claimed(Plan, Start, Slots).
 
 %   take_back(+Start, +End, +Slots, -Plan) runs as the setup, where no
 %   signal can interrupt: it puts the answers parked for the range into
@@ -312,6 +405,9 @@ sync(Timeout) :-
 %   succeeds: the receiver takes from the oldest end, so what remains
 %   with it is a prefix of this thread's lists (those of enclosing
 %   activations too), what is taken a suffix, and the order is kept.
+%   So when the newest list at a receiver is no longer queued, there is
+%   nothing to take there, which is the common case of a receiver that
+%   runs the list it was just sent.
 %
 %   Plan is plan(Missing, Before, Waits, Claims): the number of slots the
 %   receivers will fill, the local numbers of older lists of enclosing
@@ -320,18 +416,24 @@ sync(Timeout) :-
 %   receiver.
 
 take_back(Start, End, Slots, plan(Missing, Before, Waits, Claims)) :-
-    fill_parked(Start, End, Start, Slots, none, [], Queues0, 0, Parked),
-    sort(Queues0, Queues),
+    fill_parked(Start, End, Start, Slots, [], Lists, 0, Parked),
+    sort(0, @>=, Lists, NewestFirst),
+    newest_per_queue(NewestFirst, none, Queues),
     foldl(plan_queue(Start, Slots), Queues, plan([], [], []), plan(Before, Waits, Claims)),
     include(in_range(Start), Claims, Own),
     length(Own, Taken),
     Missing is End - Start - Parked - Taken.
 
-fill_parked(L, End, Start, Slots, Last, Qs0, Qs, P0, P) :-
+%   fill_parked/8 also lists the lists of the range, q(Queue, Local, Id,
+%   Receiver, Thread); sorted, the first of each queue is the newest list
+%   posted to it, in the range and so of all this thread's lists, as the
+%   range is the newest part of them.
+
+fill_parked(L, End, Start, Slots, Qs0, Qs, P0, P) :-
     (   L =:= End
     ->  Qs = Qs0,
         P = P0
-    ;   request_(L, Id, Queue, Receiver, Thread),
+    ;   request(L, Id, Queue, Receiver, Thread, _),
         !,
         (   parked_answer(L, Id, Result)
         ->  I is L - Start + 1,
@@ -339,21 +441,26 @@ fill_parked(L, End, Start, Slots, Last, Qs0, Qs, P0, P) :-
             P1 is P0 + 1
         ;   P1 = P0
         ),
-        (   Queue == Last
-        ->  Qs1 = Qs0
-        ;   Qs1 = [q(Queue, Receiver, Thread)|Qs0]
-        ),
         L1 is L + 1,
-        fill_parked(L1, End, Start, Slots, Queue, Qs1, Qs, P1, P)
+        fill_parked(L1, End, Start, Slots, [q(Queue, L, Id, Receiver, Thread)|Qs0], Qs, P1, P)
     ).
 
-plan_queue(Start, Slots, q(Queue, Receiver, Thread), plan(B0, W0, C0), plan(B, W, C)) :-
-    (   busy(Queue)
+newest_per_queue([], _, []).
+newest_per_queue([List|Lists], Last, Queues) :-
+    List = q(Queue, _, _, _, _),
+    (   Queue == Last
+    ->  Queues = Queues1
+    ;   Queues = [List|Queues1]
+    ),
+    newest_per_queue(Lists, Queue, Queues1).
+
+plan_queue(Start, Slots, q(Queue, L, Id, Receiver, Thread), plan(B0, W0, C0), plan(B, W, C)) :-
+    (   queued_(Id, Queue, _),
+        busy(Queue)
     ->  findall(Take, take_one(Queue, Take), Taken),
         partition(is_claim, Taken, Newest, Stops),
         reverse(Newest, Oldest)
-    ;   once(request_(L, Id, Queue, _, _)),
-        Oldest = [],
+    ;   Oldest = [],
         Stops = [stop(L, Id)]
     ),
     append(Oldest, C0, C),
@@ -375,11 +482,11 @@ is_claim(claim(_, _, _)).
 % list may be the sender's own, which the thread is about to run.
 busy(Queue) :-
     running_(Queue, Id),
-    \+ queued_(Id, _, _, _).
+    \+ queued_(Id, _, _).
 
 take_one(Queue, Take) :-
-    request_(L, Id, Queue, _, _),
-    (   retract(queued_(Id, Queue, _, Job))
+    request(L, Id, Queue, _, _, Job),
+    (   retract(queued_(Id, Queue, _))
     ->  Take = claim(L, Id, Job)
     ;   !,
         Take = stop(L, Id)
@@ -469,13 +576,17 @@ receive_answers(Missing, Before, Me, Options, Start, End, Slots, MissingLeft, Be
 %   are parked for their sync.
 
 run_claimed(plan(_, _, _, Claims), Start, Slots) :-
-    forall(member(claim(L, Id, Template-Goal), Claims),
-           ( activation_result(Goal, Template, Result),
-             (   L >= Start
-             ->  I is L - Start + 1,
-                 nb_setarg(I, Slots, Id-Result)
-             ;   park(L, Id, Result)
-             ) )).
+    run_claims(Claims, Start, Slots).
+
+run_claims([], _, _).
+run_claims([claim(L, Id, Template-Goal)|Claims], Start, Slots) :-
+    activation_result(Goal, Template, Result),
+    (   L >= Start
+    ->  I is L - Start + 1,
+        nb_setarg(I, Slots, Id-Result)
+    ;   park(L, Id, Result)
+    ),
+    run_claims(Claims, Start, Slots).
 
 %   A sync that does not go to its end keeps what it got: lists taken
 %   back and not run go back to their receivers, answers are parked.
@@ -496,16 +607,18 @@ keep_unsettled(_, plan(_, _, _, Claims), Start, Slots) :-
              park(L, Id, Result) )).
 
 give_back(Me, L, Id, Job) :-
-    request_(L, Id, Queue, Receiver, _),
+    request(L, Id, Queue, Receiver, _, _),
     !,
-    with_mutex(proloop_mailbox,
-               (   mailbox_(Receiver, Queue, _)
-               ->  assertz(queued_(Id, Queue, reply(Me, L), Job)),
-                   thread_send_message(Queue, request(Id))
-               ;   Job = Template-_,
-                   park(L, Id, exception(error(existence_error(object, Receiver),
-                                               object(Receiver, unknown, Template))))
-               )).
+    with_mutex(proloop_mailbox, requeue(Me, L, Id, Job, Queue, Receiver)).
+
+requeue(Me, L, Id, Job, Queue, Receiver) :-
+    (   mailbox_(Receiver, Queue, _)
+    ->  assertz(queued_(Id, Queue, reply(Me, L))),
+        thread_send_message(Queue, request(Id, Job))
+    ;   Job = Template-_,
+        park(L, Id, exception(error(existence_error(object, Receiver),
+                                    object(Receiver, unknown, Template))))
+    ).
 
 %   Answers received before their sync are kept until it comes.  A
 %   thread that ends with answers parked drops them as it ends.
@@ -520,6 +633,7 @@ park(L, Id, Result) :-
     assertz(parked_(L, Record)).
 
 parked_answer(L, Id, Result) :-
+    parked_(L, _),
     retract(parked_(L, Record)),
     !,
     instance(Record, Id0-Result0),
@@ -546,9 +660,30 @@ settle(Start, End, Slots) :-
     ).
 
 forget_range(Start, End) :-
-    Last is End - 1,
-    forall(between(Start, Last, L), retract(request_(L, _, _, _, _))),
-    nb_setval('$proloop_next', Start).
+    forget_requests(Start, End),
+    nb_linkval('$proloop_next', Start),
+    (   Start =:= 0
+    ->  shrink_requests
+    ;   true
+    ).
+
+% A thread that had many lists outstanding and has none left gives the
+% array back.
+shrink_requests :-
+    (   nb_current('$proloop_requests', Requests),
+        functor(Requests, _, Size),
+        Size > 1024
+    ->  nb_delete('$proloop_requests')
+    ;   true
+    ).
+
+forget_requests(L, End) :-
+    (   L < End
+    ->  forget_request(L),
+        L1 is L + 1,
+        forget_requests(L1, End)
+    ;   true
+    ).
 
 unify_templates(Templates, Start, Slots) :-
     (   var(Templates)
@@ -575,17 +710,33 @@ unify_templates(Templates, Start, Slots) :-
 %   that posts lists is therefore deterministic.
 
 sync_activation(Goal) :-
+    begin_activation(Outer, _, Templates),
+    catch(run_activation(Goal, Outer), Error,
+          ( nb_linkval('$proloop_start', Outer),
+            throw(Error) )),
+    b_setval('$proloop_templates', Templates).
+
+%   begin_activation(-Outer, -Start, -Templates) starts an activation at
+%   the next list of the thread; Outer and Templates are the caller's
+%   start and templates, to be given back when it ends.
+
+begin_activation(Outer, Start, Templates) :-
     counter('$proloop_start', Outer),
     counter('$proloop_next', Start),
     templates(Templates),
     fresh_templates,
-    setup_call_cleanup(
-        nb_setval('$proloop_start', Start),
-        ( once(Goal),
-          sync
-        ),
-        nb_setval('$proloop_start', Outer)),
-    b_setval('$proloop_templates', Templates).
+    nb_linkval('$proloop_start', Start).
+
+% The caller's range comes back however Goal ends; an exception or a
+% signal that interrupts Goal comes back through the catch of the
+% caller.
+run_activation(Goal, Outer) :-
+    (   once(Goal),
+        sync
+    ->  nb_linkval('$proloop_start', Outer)
+    ;   nb_linkval('$proloop_start', Outer),
+        fail
+    ).
 
 %!  close_mailbox(+Receiver) is det.
 %
@@ -594,11 +745,36 @@ sync_activation(Goal) :-
 %   destroyed.
 
 close_mailbox(Receiver) :-
-    with_mutex(proloop_mailbox,
-               (   retract(mailbox_(Receiver, Queue, _))
-               ->  thread_send_message(Queue, close)
-               ;   true
-               )).
+    with_mutex(proloop_mailbox, close_open_mailboxes([Receiver])).
+
+%!  close_mailboxes(+Receivers) is det.
+%
+%   Closes the mailbox of each of Receivers, as close_mailbox/1, for
+%   receivers that have left the name server already: no mailbox can be
+%   opened for them any more, but by a post that finds them gone once it
+%   has opened it, and closes it itself.  So when none of them has a
+%   mailbox, this costs no lock.
+
+close_mailboxes(Receivers) :-
+    (   has_mailbox(Receivers)
+    ->  with_mutex(proloop_mailbox, close_open_mailboxes(Receivers))
+    ;   true
+    ).
+
+has_mailbox([Receiver|Receivers]) :-
+    (   mailbox_(Receiver, _, _)
+    ->  true
+    ;   has_mailbox(Receivers)
+    ).
+
+close_open_mailboxes([]).
+close_open_mailboxes([Receiver|Receivers]) :-
+    (   mailbox_(Receiver, _, _),
+        retract(mailbox_(Receiver, Queue, _))
+    ->  thread_send_message(Queue, close)
+    ;   true
+    ),
+    close_open_mailboxes(Receivers).
 
 %!  cancel_all_mailboxes(+Reason) is det.
 %
@@ -612,7 +788,7 @@ cancel_all_mailboxes(Reason) :-
              catch(thread_signal(Thread, cancel_running(Reason)), _, true) )).
 
 withdraw_requests(Queue, Reason) :-
-    forall(retract(queued_(Id, Queue, ReplyTo, _)),
+    forall(retract(queued_(Id, Queue, ReplyTo)),
            answer(ReplyTo, Id, exception(Reason))).
 
 cancel_running(Reason) :-
@@ -629,7 +805,7 @@ cancel_running(Reason) :-
 proloop_critical:thread_wait(Sender, sync(Receiver), Thread) :-
     awaiting_(Sender, Id, Receiver, Thread),
     Thread \== Sender,
-    (   queued_(Id, _, _, _)
+    (   queued_(Id, _, _)
     ->  true
     ;   running_(_, Id)
     ->  true

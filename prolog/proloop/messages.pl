@@ -236,7 +236,7 @@ async_errors(Errors) :-
 checked_send(Receiver, Messages, List) :-
     not_stopped,
     message_list(Messages, List, sent_to(Receiver)),
-    forall(member(Message, List), must_be_message(Message, sent_to(Receiver))),
+    maplist(message_to(Receiver), List),
     (   var(Receiver)
     ->  receiver_error(instantiation_error, Receiver, Messages)
     ;   \+ atom(Receiver)
@@ -247,6 +247,9 @@ checked_send(Receiver, Messages, List) :-
     ->  true
     ;   receiver_error(existence_error(object, Receiver), Receiver, Messages)
     ).
+
+message_to(Receiver, Message) :-
+    must_be_message(Message, sent_to(Receiver)).
 
 % A message or list of messages to Receiver that cannot be sent is the
 % sender's error about that receiver.

@@ -7,7 +7,8 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(occurs), [sub_term/2]).
-:- use_module(objects, [declare_class/6, declare_method/4, withdraw_classes/1]).
+:- use_module(objects, [declare_class/6, declare_method/4, methods_loaded/1,
+                        withdraw_classes/1]).
 :- use_module(dispatch, [delivery_goal/3]).
 % exclusive/2 and sync_activation/1 are called by the methods this
 % module compiles, not by the module itself.
@@ -103,7 +104,8 @@ expand_program_term(end_of_file, _, File, _, _) :-
     retractall(current_class(File, _)),
     (   retract(declared_classes(File))
     ->  retractall(loaded_program(File)),
-        assertz(loaded_program(File))
+        assertz(loaded_program(File)),
+        methods_loaded(File)
     ;   true
     ),
     fail.

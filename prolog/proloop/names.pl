@@ -14,7 +14,8 @@
             unregister_name/1,          % +Name
             unregister_name/2,          % +Name, :Teardown
             name_entry/3,               % ?Name, ?Kind, ?Location
-            remote_name/2               % ?Name, ?Node
+            remote_name/2,              % ?Name, ?Node
+            fresh_number/2              % +Counter, -Number
           ]).
 :- use_module(library(error)).
 :- meta_predicate
@@ -64,11 +65,10 @@ admissible(Name) :-
     ;   type_error(object_name, Name)
     ).
 
-% The counter only grows, so a fresh name is never handed out twice even
+% The numbers only grow, so a fresh name is never handed out twice even
 % when it was not used; names a program chose itself are skipped.
 fresh_name(Name) :-
-    flag(proloop_fresh_name, N0, N0+1),
-    N is N0+1,
+    fresh_number(proloop_fresh_name, N),
     atom_concat(object_, N, Candidate),
     (   (   entry(Candidate, _, _)
         ;   remote_name(Candidate, _)
@@ -76,6 +76,31 @@ fresh_name(Name) :-
     ->  fresh_name(Name)
     ;   Name = Candidate
     ).
+
+%!  fresh_number(+Counter, -Number) is det.
+%
+%   Number is a positive integer that the counter Counter, an atom, has
+%   never given in this process, and larger than every number it gave
+%   the calling thread before.  Each thread takes its numbers from a
+%   block of its own, which it reserves with one update of the shared
+%   flag Counter, so that a number costs no update of shared state.
+
+fresh_number(Counter, Number) :-
+    (   nb_current(Counter, Block),
+        Block = block(Number0, End),
+        Number0 < End
+    ->  Number = Number0,
+        Next is Number + 1,
+        nb_setarg(1, Block, Next)
+    ;   fresh_block(Size),
+        flag(Counter, Start, Start + Size),
+        Number is Start + 1,
+        Next is Number + 1,
+        End is Number + Size,
+        nb_setval(Counter, block(Next, End))
+    ).
+
+fresh_block(64).
 
 %!  name_space(-Names:list(atom)) is det.
 %
@@ -112,11 +137,15 @@ register_name(Name, Kind, Location) :-
     register_name(Name, Kind, Location, true).
 
 register_name(Name, Kind, Location, Setup) :-
-    with_mutex(proloop_names,
-               ( name_server(Name),
-                 once(Setup),
-                 assertz(entry(Name, Kind, Location))
-               )).
+    with_mutex(proloop_names, locked_register_name(Name, Kind, Location, Setup)).
+
+locked_register_name(Name, Kind, Location, Setup) :-
+    (   var(Name)
+    ->  fresh_name(Name)
+    ;   admissible(Name)
+    ),
+    once(Setup),
+    assertz(entry(Name, Kind, Location)).
 
 %!  unregister_name(+Name) is det.
 %!  unregister_name(+Name, :Teardown) is det.
@@ -131,11 +160,19 @@ unregister_name(Name) :-
     unregister_name(Name, true).
 
 unregister_name(Name, Teardown) :-
-    must_be(atom, Name),
-    with_mutex(proloop_names,
-               ( retractall(entry(Name, _, _)),
-                 once(Teardown)
-               )).
+    (   atom(Name)
+    ->  true
+    ;   must_be(atom, Name)
+    ),
+    with_mutex(proloop_names, locked_unregister_name(Name, Teardown)).
+
+% A name has one entry at most: register_name/4 admits it only once.
+locked_unregister_name(Name, Teardown) :-
+    (   retract(entry(Name, _, _))
+    ->  true
+    ;   true
+    ),
+    once(Teardown).
 
 %!  name_entry(?Name, ?Kind, ?Location) is nondet.
 %

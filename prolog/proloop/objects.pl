@@ -13,6 +13,7 @@
             instance_port/2,            % ?Instance, ?Port
             declare_class/6,            % +Class, +Father, +Vars, +Module, +File, +Line
             declare_method/4,           % +Class, +Name, +Arity, +Module:Implementation
+            methods_loaded/1,           % +File
             withdraw_classes/1          % +File
           ]).
 :- use_module(library(error)).
@@ -20,7 +21,7 @@
 :- use_module(library(apply)).
 :- use_module(names).
 :- use_module(dispatch).
-:- use_module(mailbox, [close_mailbox/1]).
+:- use_module(mailbox, [close_mailboxes/1]).
 :- use_module(locks, [destroy_object_lock/1]).
 
 /** <module> PROLoop classes, methods and instances
@@ -48,7 +49,10 @@ A method of class C named f/N becomes the predicate 'C::f'/N+1 of the
 program module, the receiver being the last argument, so clause indexing
 on the method's own arguments works as for any predicate.  The method
 compiler makes those clauses and declares classes and methods here with
-declare_class/6 and declare_method/4.
+declare_class/6 and declare_method/4.  Resolving a class gives the
+method table of its instances in library(proloop/dispatch), with the
+inherited methods in it, so creating an instance adds no dispatch
+clause: the instance is its name entry, its variables and its port.
 
 The root class `object` gives every instance get_val/2, set_val/2,
 class/1, destroy/0 and create(Name, Port), which creates an instance of
@@ -58,18 +62,20 @@ Instance variables are dynamic facts indexed on instance and variable.
 Writes are serialised by a mutex and add the new value before they
 remove the old one, so a write that fails changes nothing.  Reads take
 the mutex only when they find no value, which can happen when they meet
-a write halfway, so a reader always sees the old or the new value.
-Creating and destroying an instance is atomic with respect to the name
-server.
+a write halfway, so a reader always sees the old or the new value.  The
+port of an instance on a port is kept with its variables, under a key
+that is not an atom and so names no variable; an instance on no port
+keeps none.  Creating and destroying an instance is atomic with
+respect to the name server.
 */
+
+:- meta_predicate class_change(0).
 
 :- dynamic
     class_def/6,            % Class, Father, OwnVars, Module, File, Line
     class_vars/2,           % Class, Vars: inherited and own, resolved
     method_def/4,           % Class, Name, Arity, Module:Implementation
-    class_method/4,         % Class, Name, Arity, Module:Implementation
-    ivar/3,                 % Instance, Var, Value
-    port/2.                 % Instance, Port
+    ivar/3.                 % Instance, Var | proloop(port), Value
 
 %!  a_kind_of(?Instance, ?Class) is nondet.
 %
@@ -107,16 +113,28 @@ inst(Instance, Var, Value) :-
     a_kind_of(Instance, Class),
     class_vars(Class, Vars),
     member(Var = _, Vars),
-    ivar(Instance, Var, Value).
+    once(ivar(Instance, Var, Value0)),
+    Value = Value0.
 inst(Instance, Var, Value) :-
-    ivar(Instance, Var, Value).
+    ivar(Instance, Var, Value),
+    atom(Var).
 
 %!  instance_port(?Instance, ?Port) is nondet.
 %
-%   True when Instance was created with Port, `none` or 1..4.
+%   True when Instance was created with Port, `none` or 1..4.  Det when
+%   Instance is given.
 
 instance_port(Instance, Port) :-
-    port(Instance, Port).
+    atom(Instance),
+    !,
+    a_kind_of(Instance, _),
+    (   ivar(Instance, proloop(port), Port0)
+    ->  Port = Port0
+    ;   Port = none
+    ).
+instance_port(Instance, Port) :-
+    a_kind_of(Instance, _),
+    instance_port(Instance, Port).
 
 
                  /*******************************
@@ -143,17 +161,45 @@ locked_get_val(Self, Var, Value) :-
     ;   no_instance_variable(Self, Var, get_val(Var, Value))
     ).
 
-% The new value is stored before the old one goes, so a value that
-% cannot be stored (a cyclic term) leaves the variable as it was.  A
-% reader takes the first clause: the old value or the new one.
 set_val(Self, Var, Value) :-
-    with_mutex(proloop_ivars,
-               (   atom(Var),
-                   clause(ivar(Self, Var, _), true, Old)
-               ->  asserta(ivar(Self, Var, Value)),
-                   erase(Old)
-               ;   no_instance_variable(Self, Var, set_val(Var, Value))
-               )).
+    with_mutex(proloop_ivars, locked_set_val(Self, Var, Value)).
+
+locked_set_val(Self, Var, Value) :-
+    (   atom(Var),
+        ivar(Self, Var, Old)
+    ->  replace_value(Self, Var, Old, Value)
+    ;   no_instance_variable(Self, Var, set_val(Var, Value))
+    ).
+
+% The new value goes in front of the old one before the old one goes: a
+% value that cannot be stored (a cyclic term) leaves the variable as it
+% was, a reader, which takes the first clause, finds the old value or the
+% new one, and the clauses that writes leave to the clause garbage
+% collector stay behind the live one, where readers do not pass them.
+% The old clause is found by its value, unless the new value unifies
+% with it.  An old value that has gone meanwhile went with its instance,
+% destroyed without this lock: the new value goes too.
+replace_value(Self, Var, Old, Value) :-
+    (   \+ Value = Old
+    ->  asserta(ivar(Self, Var, Value)),
+        (   retract(ivar(Self, Var, Old))
+        ->  true
+        ;   forget_value(Self, Var, Value)
+        )
+    ;   clause(ivar(Self, Var, _), true, Ref)
+    ->  asserta(ivar(Self, Var, Value)),
+        (   erase(Ref)
+        ->  true
+        ;   forget_value(Self, Var, Value)
+        )
+    ;   true
+    ).
+
+forget_value(Self, Var, Value) :-
+    (   retract(ivar(Self, Var, Value))
+    ->  true
+    ;   true
+    ).
 
 no_instance_variable(Self, Var, Message) :-
     (   var(Var)
@@ -170,14 +216,7 @@ no_instance_variable(Self, Var, Message) :-
 
 create_instance(Class, Name, Port) :-
     valid_port(Port),
-    with_mutex(proloop_objects,
-               ( (   class_vars(Class, Vars)
-                 ->  true
-                 ;   existence_error(class, Class)
-                 ),
-                 register_name(Name, instance(Class), local,
-                               set_up_instance(Name, Class, Vars, Port))
-               )).
+    register_name(Name, instance(Class), local, set_up_instance(Class, Name, Port)).
 
 valid_port(Port) :-
     (   var(Port)
@@ -189,34 +228,59 @@ valid_port(Port) :-
     ;   throw(error(domain_error(port, Port), port(Port)))
     ).
 
-set_up_instance(Name, Class, Vars, Port) :-
-    forall(member(Var = Default, Vars), assertz(ivar(Name, Var, Default))),
-    assertz(port(Name, Port)),
-    bind_instance(Name, Class).
+% Runs under the lock of the name server, which every change of the
+% classes holds too (class_change/1): the class is as it was before or
+% after any change.
+set_up_instance(Class, Name, Port) :-
+    (   class_vars(Class, Vars)
+    ->  true
+    ;   existence_error(class, Class)
+    ),
+    assert_variables(Vars, Name),
+    (   Port == none
+    ->  true
+    ;   assertz(ivar(Name, proloop(port), Port))
+    ).
 
-bind_instance(Instance, Class) :-
-    unbind_receiver(Instance),
-    forall(class_method(Class, Name, Arity, Implementation),
-           bind_method(Instance, Name/Arity, Implementation)).
+assert_variables([], _).
+assert_variables([Var = Default|Vars], Name) :-
+    assertz(ivar(Name, Var, Default)),
+    assert_variables(Vars, Name).
 
 destroy_instance(Name) :-
-    with_mutex(proloop_objects,
-               unregister_name(Name, tear_down_instance(Name))).
+    unregister_name(Name, tear_down_instance(Name)).
 
 tear_down_instance(Name) :-
     release_receiver(Name),
-    retractall(ivar(Name, _, _)),
-    retractall(port(Name, _)).
+    retract_variables(Name).
+
+% Each retract looks at the variables as they are then, so a value that a
+% write puts in meanwhile goes too, unless the write finds its old value
+% gone and takes the new one back itself (replace_value/4): no write
+% leaves a value behind for a later object of the same name.  Cheaper
+% than retractall/1 in SWI-Prolog 9.0.4 for the few clauses of one
+% instance.
+retract_variables(Name) :-
+    (   ivar(Name, _, _)
+    ->  (   retract(ivar(Name, _, _))
+        ->  true
+        ;   true
+        ),
+        retract_variables(Name)
+    ;   true
+    ).
 
 % What every receiver, class or instance, may have acquired: nothing of
 % it outlives the object, not even the mailbox of its port, nor what a
 % library keeps about it (the hook receiver_released/1).
 release_receiver(Name) :-
-    close_mailbox(Name),
-    close_mailbox(port(Name)),
+    close_mailboxes([Name, port(Name)]),
     destroy_object_lock(Name),
     unbind_receiver(Name),
-    forall(receiver_released(Name), true).
+    (   receiver_released(Name),
+        fail
+    ;   true
+    ).
 
 %!  receiver_released(+Name) is nondet.
 %
@@ -247,23 +311,27 @@ release_receiver(Name) :-
 'class::create'(Name, Port, Class) :-
     create_instance(Class, Name, Port).
 
+% An instance that has been sent destroy/0 is gone: its delivery makes no
+% dispatch clause.
+:- multifile proloop_dispatch:transient_message/2.
+
+proloop_dispatch:transient_message(destroy, 0).
+
 declare_root_class :-
     class_def(object, _, _, _, _, _),
     !.
 declare_root_class :-
     source_location(File, Line),
-    with_mutex(proloop_objects,
-               ( register_name(object, class, local,
-                               assertz(class_def(object, none, [], proloop_objects,
-                                                 File, Line))),
-                 forall(member(Name/Arity, [get_val/2, set_val/2, class/1, destroy/0,
-                                            create/2]),
-                        ( atom_concat('object::', Name, Implementation),
-                          assertz(method_def(object, Name, Arity,
-                                             proloop_objects:Implementation))
-                        )),
-                 resolve_class(object)
-               )).
+    class_change(
+        ( register_name(object, class, local,
+                        assertz(class_def(object, none, [], proloop_objects, File, Line))),
+          forall(member(Name/Arity, [get_val/2, set_val/2, class/1, destroy/0, create/2]),
+                 ( atom_concat('object::', Name, Implementation),
+                   assertz(method_def(object, Name, Arity, proloop_objects:Implementation))
+                 )),
+          set_kind_methods(class, [m(create, 2, proloop_objects:'class::create')]),
+          resolve_class(object)
+        )).
 
 
                  /*******************************
@@ -271,9 +339,10 @@ declare_root_class :-
                  *******************************/
 
 %   resolve_class(+Class) computes the variables and methods of Class
-%   from its father's and its own, rebinds its instances and resolves its
-%   subclasses: afterwards every receiver's dispatch clauses are those of
-%   its class as declared now.
+%   from its father's and its own, makes them the method table of its
+%   instances, unbinds its instances and resolves its subclasses:
+%   afterwards every instance's dispatch clauses are made from its class
+%   as declared now.
 
 resolve_class(Class) :-
     class_def(Class, Father, OwnVars, _, _, _),
@@ -288,13 +357,12 @@ resolve_class(Class) :-
     foldl(override_method, Own, Inherited, Methods),
     retractall(class_vars(Class, _)),
     assertz(class_vars(Class, Vars)),
-    retractall(class_method(Class, _, _, _)),
-    forall(member(m(Name, Arity, Impl), Methods),
-           assertz(class_method(Class, Name, Arity, Impl))),
-    unbind_receiver(Class),
-    bind_method(Class, create/2, proloop_objects:'class::create'),
-    forall(a_kind_of(Instance, Class), bind_instance(Instance, Class)),
+    set_kind_methods(instance(Class), Methods),
+    forall(a_kind_of(Instance, Class), unbind_receiver(Instance)),
     forall(class_def(Child, Class, _, _, _, _), resolve_class(Child)).
+
+class_method(Class, Name, Arity, Implementation) :-
+    kind_method(instance(Class), Name, Arity, Implementation).
 
 override_variable(Name = Default, Vars0, Vars) :-
     (   selectchk(Name = _, Vars0, Name = Default, Vars1)
@@ -358,15 +426,14 @@ declare_class(Class, Father, Vars, Module, File, Line) :-
     checked(must_be(atom, Class), Declaration),
     checked(must_be(atom, Father), Declaration),
     own_variables(Vars, OwnVars, Declaration),
-    with_mutex(proloop_objects,
-               ( not_declared(Class),
-                 known_father(Class, Father),
-                 checked(register_name(Class, class, local,
-                                       assertz(class_def(Class, Father, OwnVars,
-                                                         Module, File, Line))),
-                         Declaration),
-                 resolve_class(Class)
-               )).
+    class_change(
+        ( not_declared(Class),
+          known_father(Class, Father),
+          checked(register_name(Class, class, local,
+                                assertz(class_def(Class, Father, OwnVars, Module, File, Line))),
+                  Declaration),
+          resolve_class(Class)
+        )).
 
 checked(Goal, Declaration) :-
     catch(Goal, error(Formal, _), throw(error(Formal, Declaration))).
@@ -422,8 +489,9 @@ unique_variables([Name = _|Vars], Seen, Declaration) :-
 %   Implementation, a Module:PredicateName whose predicate takes the
 %   message arguments followed by the receiver.  Every receiver of Class
 %   and its subclasses understands the message from now on.  The first
-%   declaration stands: the further clauses of a method's predicate do
-%   not change it.
+%   declaration stands; a further one announces a further clause of the
+%   method's predicate, so the dispatch clauses that copied its clauses
+%   are made again.
 %
 %   @error existence_error(class, Class) if Class is not declared
 
@@ -437,12 +505,25 @@ declare_method(Class, Name, Arity, Implementation) :-
     ;   existence_error(class, Class)
     ),
     (   method_def(Class, Name, Arity, _)
-    ->  true
-    ;   with_mutex(proloop_objects,
-                   ( assertz(method_def(Class, Name, Arity, Implementation)),
-                     resolve_class(Class)
-                   ))
+    ->  with_mutex(proloop_objects, unbind_implementation(Implementation))
+    ;   class_change(( assertz(method_def(Class, Name, Arity, Implementation)),
+                         resolve_class(Class)
+                       ))
     ).
+
+%!  methods_loaded(+File) is det.
+%
+%   The method clauses of the classes File declares are all loaded: the
+%   dispatch clauses made while File loaded, from methods that had not
+%   all their clauses yet, are made again at the next send.  The method
+%   compiler calls this at the end of every program file.
+
+methods_loaded(File) :-
+    must_be(atom, File),
+    with_mutex(proloop_objects,
+               forall(( class_def(Class, _, _, _, File, _),
+                        method_def(Class, _, _, Implementation) ),
+                      unbind_implementation(Implementation))).
 
 %!  withdraw_classes(+File) is det.
 %
@@ -451,14 +532,22 @@ declare_method(Class, Name, Arity, Implementation) :-
 
 withdraw_classes(File) :-
     must_be(atom, File),
-    with_mutex(proloop_objects,
-               forall(class_def(Class, _, _, _, File, _), withdraw_class(Class))).
+    class_change(forall(class_def(Class, _, _, _, File, _), withdraw_class(Class))).
+
+%   class_change(:Goal) runs Goal, a change of the classes, under the
+%   mutex proloop_objects, which the making of dispatch clauses holds
+%   too, and the lock of the name server, which the creation and the
+%   destruction of an instance hold, so that they see a class as it was
+%   before or after the change.
+
+class_change(Goal) :-
+    with_mutex(proloop_objects, with_mutex(proloop_names, Goal)).
 
 withdraw_class(Class) :-
     retractall(class_def(Class, _, _, _, _, _)),
     retractall(class_vars(Class, _)),
     retractall(method_def(Class, _, _, _)),
-    retractall(class_method(Class, _, _, _)),
+    set_kind_methods(instance(Class), []),
     unregister_name(Class, release_receiver(Class)),
     forall(a_kind_of(Instance, Class), destroy_instance(Instance)).
 

@@ -14,6 +14,7 @@
 :- use_module(library(proloop/deadline), [must_be_timeout/1]).
 :- use_module(schedule/model, [search_context/4, with_priority/3]).
 :- use_module(schedule/list).
+:- use_module(schedule/improve).
 :- use_module(schedule/search).
 :- use_module(schedule/bounds, [root_bound/2]).
 :- use_module(schedule/propagation).
@@ -51,6 +52,19 @@ trie of the states already visited.  When a search exhausts its space
 the incumbent is proven optimal; when the time limit strikes it returns
 the incumbent with status `feasible`.
 
+A search is good at some gaps and poor at others, so it runs in rounds
+with two other parts: a local search over activity lists (serial
+schedule generation and justification, see
+library(proloop/schedule/improve)), which finds the schedules a list
+scheduler misses by one or two units, and shaving (below), which
+raises the bound by the unit propagation leaves open.  Each round gives
+the local search, shaving and the search a share of the time limit,
+the search and the local search twice the share of the round before;
+the local search and shaving go on where they stopped and the search
+starts anew, so that what a round repeats costs at most what it adds.
+The local search runs three walks, since whether a walk reaches the
+optimum depends on its moves as much as on its time.
+
 The node bound of a state at time T is the maximum of
 
   - the finish time plus the chain after it of every running task, and
@@ -65,7 +79,11 @@ The node bound of a state at time T is the maximum of
 and a state is dropped when the work that must be done by some time to
 meet the incumbent exceeds the processors' capacity.  The root bound
 (schedule_lower_bound/3) adds the head-load bounds and the
-Fernandez–Bussell bound, iterated to a fixpoint.
+Fernandez–Bussell bound, iterated to a fixpoint.  Heads and chains after
+the tasks are those strengthened by the load of their ancestors and
+descendants (library(proloop/schedule/heads)): a task after a layer of
+more tasks than processors cannot start before the processors have
+done the layer.
 
 When the list schedules leave a gap, deadline propagation raises the
 root bound before either search starts: for a length L every task gets
@@ -75,13 +93,16 @@ more work into an interval than the other tasks leave room for) until
 one is too short or an interval overflows, which refutes L.
 The last unit of gap is what a search is worst at: refuting it means
 exhausting the tree, while propagation refutes it in a fraction of a
-second (robot.stg on 4 processors).
+second (robot.stg on 4 processors).  Where propagation alone does not,
+shaving does: it tries each task at the very start and the very end of
+its window, and when propagation refutes that, the window loses it.
 
 The scheduler is split by concern into the modules below
 library(proloop/schedule/...): `model` (search contexts and partial
-schedules), `list` (list scheduling), `search` (the best-first and exact
-searches), `bounds` (the root and node bounds), `propagation` (deadline
-propagation) and `resources`.  This module is the entry: it checks the
+schedules), `heads` (heads and tails strengthened by the load), `list`
+(list scheduling), `improve` (the local search), `search` (the
+best-first and exact searches), `bounds` (the root and node bounds),
+`propagation` (deadline propagation and shaving) and `resources`.  This module is the entry: it checks the
 options, runs the algorithm and assigns the processors.
 */
 
@@ -164,9 +185,12 @@ time_limit_deadline(Limit, Deadline) :-
     ).
 
 %   run_algorithm(+Algorithm, +Context, +Bound, +Deadline, -Length,
-%   -Lower, -Starts): a list schedule, or a search from the best list
-%   schedule, which it skips when that meets the bound raised by
-%   deadline propagation.  The list schedules get a fifth of the time.
+%   -Lower, -Starts): a list schedule, or the rounds of search_rounds/8
+%   from the best list schedule, which it skips when that meets the
+%   bound raised by deadline propagation.  The list schedules get a
+%   twentieth of the time; the first round gives the local search a fifth,
+%   shared by three walks (two from the best list schedule, one from a
+%   random activity list), shaving a tenth and the search a twentieth.
 
 run_algorithm(list(Priority), Context0, Bound, _, Length, Bound, Starts) :-
     !,
@@ -174,18 +198,118 @@ run_algorithm(list(Priority), Context0, Bound, _, Length, Bound, Starts) :-
     list_schedule(Context, Length, Starts).
 run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     get_time(Now),
-    (   Deadline == inf
-    ->  Stop = inf
-    ;   Stop is Now + (Deadline - Now) / 5
-    ),
-    best_list_schedule(list_schedule, Context, Bound, Stop, Incumbent),
+    share_of_time(Now, Deadline, 0.05, ListStop),
+    best_list_schedule(list_schedule, Context, Bound, ListStop, Incumbent),
     Incumbent = incumbent(Length0, _),
     deadline_bound(Context, Bound, Length0, Deadline, Bound1),
-    (   Length0 =< Bound1
-    ->  Lower = Bound1
-    ;   search(Search, Context, Bound1, Deadline, Incumbent, Lower)
+    (   Deadline == inf
+    ->  Slices = slices(inf, inf, inf)
+    ;   Slice is (Deadline - Now) / 10,
+        Improve is 2 * Slice,
+        SearchSlice is Slice / 2,
+        Slices = slices(Improve, Slice, SearchSlice)
     ),
+    new_walk(incumbent, 1, Walk1),
+    new_walk(incumbent, 2, Walk2),
+    new_walk(random, 3, Walk3),
+    new_shaving(Shaving),
+    search_rounds(Search, Context, Bound1, Deadline, Slices, [Walk1, Walk2, Walk3]-Shaving,
+                  Incumbent, Lower),
     Incumbent = incumbent(Length, Starts).
+
+%   search_rounds(+Search, +Context, +Bound0, +Deadline, +Slices,
+%   !States, !Incumbent, -Lower) runs rounds of three parts until the
+%   incumbent meets the bound or the time Deadline passes: the local
+%   search for a shorter schedule, shaving for a higher bound and the
+%   search, which can do either and proves optimality when it exhausts
+%   its space.  Each part ends different gaps: on some instances only
+%   the local search reaches the optimum, on others only the search, and
+%   on others the bound is a unit too low until shaving raises it.
+%   Slices is slices(Improve, Shave, Search), the seconds each part gets
+%   in the round.  The local search and shaving go on where they
+%   stopped, from States = Walks-Shaving (improve_incumbent/5,
+%   shaved_bound/6); the search starts anew.  The local search and the
+%   search get twice as long every round, so that what the search
+%   repeats costs at most what it adds; shaving gets no more rounds
+%   (Shave = `over`) once it failed to refute a length.  Without a time limit each part runs
+%   once, to its end.
+
+search_rounds(Search, Context, Bound0, Deadline, Slices, States, Incumbent, Lower) :-
+    States = Walks-Shaving,
+    Incumbent = incumbent(Length0, _),
+    get_time(Now),
+    (   Length0 =< Bound0
+    ->  Lower = Bound0
+    ;   Now >= Deadline
+    ->  Lower = Bound0
+    ;   Slices = slices(Improve, Shave, SearchSeconds),
+        improve_walks(Walks, Context, Bound0, Now, Improve, Deadline, Incumbent),
+        Incumbent = incumbent(Length1, _),
+        (   Shave == over
+        ->  Bound1 = Bound0,
+            Shave1 = over
+        ;   get_time(Then),
+            stop_after(Then, Shave, Deadline, ShaveStop),
+            shaved_bound(Context, Bound0, Length1, ShaveStop, Shaving, Bound1),
+            get_time(After),
+            (   After >= ShaveStop
+            ->  Shave1 = Shave
+            ;   Shave1 = over
+            )
+        ),
+        (   Length1 =< Bound1
+        ->  Lower = Bound1
+        ;   get_time(Start),
+            stop_after(Start, SearchSeconds, Deadline, SearchStop),
+            search(Search, Context, Bound1, SearchStop, Incumbent, Lower1),
+            Incumbent = incumbent(Length2, _),
+            Bound2 is max(Bound1, Lower1),
+            (   (   Bound2 >= Length2
+                ;   SearchStop == Deadline
+                )
+            ->  Lower = Bound2
+            ;   Improve1 is 2 * Improve,
+                Search1 is 2 * SearchSeconds,
+                search_rounds(Search, Context, Bound2, Deadline,
+                              slices(Improve1, Shave1, Search1), States, Incumbent, Lower)
+            )
+        )
+    ).
+
+%   improve_walks(+Walks, +Context, +Bound, +Now, +Seconds, +Deadline,
+%   !Incumbent) gives each walk of the local search its share of
+%   Seconds in turn.  Whether a walk finds the optimum depends on its
+%   moves as much as on its time, so two walks with half the time each
+%   fail together less often than one with all of it.
+
+improve_walks(Walks, Context, Bound, Now, Seconds, Deadline, Incumbent) :-
+    length(Walks, K),
+    (   Seconds == inf
+    ->  Share = inf
+    ;   Share is Seconds / K
+    ),
+    foldl(improve_walk(Context, Bound, Share, Deadline, Incumbent), Walks, Now, _).
+
+improve_walk(Context, Bound, Share, Deadline, Incumbent, Walk, Start, Next) :-
+    stop_after(Start, Share, Deadline, Stop),
+    improve_incumbent(Context, Bound, Stop, Walk, Incumbent),
+    get_time(Next).
+
+stop_after(Start, Seconds, Deadline, Stop) :-
+    (   Seconds == inf
+    ->  Stop = Deadline
+    ;   Stop0 is Start + Seconds,
+        (   Deadline == inf
+        ->  Stop = Stop0
+        ;   Stop is min(Stop0, Deadline)
+        )
+    ).
+
+share_of_time(Now, Deadline, Share, Stop) :-
+    (   Deadline == inf
+    ->  Stop = inf
+    ;   Stop is Now + (Deadline - Now) * Share
+    ).
 
 %   run_with_resources(+Algorithm, +Context, +Masks, +Bound, +Deadline,
 %   -Length, -Starts): with resources the searches do not apply, so
@@ -208,7 +332,10 @@ run_with_resources(_, Context, Masks, Bound, Deadline, Length, Starts) :-
 %   before the end, need their work divided over P processors on top of
 %   H or Q), and the Fernandez–Bussell bound (work that must fall inside
 %   a time interval whatever the schedule), the latter iterated with the
-%   deadline raised to the bound found until it no longer grows.
+%   deadline raised to the bound found until it no longer grows.  The
+%   heads and tails these start from count the load of each task's
+%   ancestors and descendants: a task after a layer of more tasks than
+%   processors waits for the processors to do the layer.
 
 schedule_lower_bound(Problem, Processors, Bound) :-
     must_be_processors(Processors),

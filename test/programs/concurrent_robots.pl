@@ -34,6 +34,12 @@ method(append_log(Entry)) :-
                 set_val(log, [Entry|L]) )).
 method(refuse) :-
     fail.
+% Counts its runs, then fails.
+method(refuse_counted) :-
+    exclusive(( get_val(count, N),
+                N1 is N + 1,
+                set_val(count, N1) )),
+    fail.
 method(explode) :-
     throw(exploded).
 % Blocks until cancelled, noting that its cleanup ran.

@@ -276,14 +276,8 @@ predicates! {
     semidet fn cell_events_native(context, cell_term, from_term, events_term) {
         let from = read_count(from_term.term_ptr(), "cell_event_index").or_else(|fault| raise(context, fault))?;
         let (events, discarded) = with_cell(context, cell_term, cell_term, |cell| {
-            let events = cell.events();
-            let dropped = cell.events_dropped();
-            let start = usize::try_from(from.saturating_sub(dropped)).map_or(events.len(), |s| s.min(events.len()));
-            let discarded = (from < dropped).then(|| {
-                let time = events.first().map_or(cell.time(), |e| e.time);
-                (time, dropped - from)
-            });
-            Ok((events[start..].to_vec(), discarded))
+            let (events, discarded) = cell.events_from(from);
+            Ok((events.to_vec(), discarded))
         })?;
         let marker = discarded.map(|(time, count)| cell_terms::discarded(time, count));
         let listed: Vec<Out> = marker.into_iter().chain(events.iter().map(cell_terms::event)).collect();

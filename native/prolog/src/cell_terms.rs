@@ -389,15 +389,7 @@ pub enum Out<'a> {
     List(Vec<Out<'a>>),
 }
 
-/// A length or a time rounded to a millionth, as a float; figures beyond
-/// a billion are left as they are, where rounding would overflow.
-pub fn rounded(value: f64) -> f64 {
-    if value.abs() < 1e9 {
-        (value * 1e6).round() / 1e6 + 0.0
-    } else {
-        value
-    }
-}
+pub use proloop_core::cell::rounded;
 
 /// Puts UTF-8 `text` into `term` as an atom or a string (`kind`).
 unsafe fn put_chars(term: term_t, kind: u32, text: &str) -> bool {
@@ -639,19 +631,5 @@ pub fn item(item: &Item) -> Out<'_> {
         }
         Item::Region(spec) => named(&REGION_ITEM, &spec.name, corners_out(&spec.corners)),
         Item::Place(spec) => named(&PLACE_ITEM, &spec.name, floats(&POINT, &spec.at)),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::rounded;
-
-    #[test]
-    fn figures_are_rounded_to_a_millionth() {
-        assert_eq!(rounded(0.30000000000000004), 0.3);
-        assert_eq!(rounded(2.0), 2.0);
-        assert_eq!(rounded(249.99998474121094), 249.999985);
-        assert_eq!(rounded(-0.0000001).to_bits(), 0.0f64.to_bits(), "no negative zero");
-        assert_eq!(rounded(1.0e300), 1.0e300);
     }
 }

@@ -3,11 +3,10 @@
 //! The geometry in force is process-wide, as an arm's is: every thread that
 //! transforms poses sees the figures last set by `rvm1_set_geometry/1`.
 
-use crate::terms::{
-    raise, raise_domain_message, read_list, unify_atom, unify_five_floats, unify_list, KnownAtom, KnownFunctor, Scratch,
-};
-use proloop_core::kinematics::{backward, backward_batch, forward, Geometry, JointRange, Joints, Pose};
+use crate::terms::{raise, raise_domain_message, unify_list, Fault, KnownAtom, KnownFunctor, Scratch};
+use proloop_core::kinematics::{backward, backward_batch_streamed, forward, Geometry, JointRange, Joints, Pose};
 use std::sync::RwLock;
+use swipl::fli::{self, term_t};
 use swipl::prelude::*;
 
 /// Starts as the shipped RV-M1 (`proloop_core::rvm1`).
@@ -87,6 +86,123 @@ pub(crate) fn unify_result<C: QueryableContextType>(context: &Context<C>, ok: bo
     }
 }
 
+/// Why a batch stopped: a pose that is not one, or an answer that does not
+/// unify (or found no room, with the exception pending).
+enum BatchError {
+    Input(Fault),
+    Output,
+}
+
+/// Reads the poses of a proper list, run by run.
+struct PoseListReader {
+    rest: term_t,
+    head: term_t,
+    scratch: Scratch<5>,
+}
+
+impl PoseListReader {
+    /// A reader of `list`, and the length of the list.
+    fn new(list: term_t) -> Result<(Self, usize), Fault> {
+        let mut length = 0;
+        unsafe {
+            match fli::PL_skip_list(list, 0, &mut length) as u32 {
+                fli::PL_LIST => {}
+                fli::PL_PARTIAL_LIST => return Err(Fault::Instantiation),
+                _ => return Err(Fault::NotList(list)),
+            }
+            let reader = PoseListReader {
+                rest: fli::PL_copy_term_ref(list),
+                head: fli::PL_new_term_ref(),
+                scratch: Scratch::new(),
+            };
+            Ok((reader, length))
+        }
+    }
+
+    /// Reads the next `run.len()` poses.
+    fn read(&self, run: &mut [Pose]) -> Result<(), Fault> {
+        for pose in run {
+            if unsafe { fli::PL_get_list(self.rest, self.head, self.rest) } == 0 {
+                return Err(Fault::NotList(self.rest)); // shorter than it was
+            }
+            *pose = pose_from(self.scratch.read_numbers(self.head, &POSE, "rvm1_pose")?);
+        }
+        Ok(())
+    }
+}
+
+/// Builds the list of a batch's answers, run by run in order.
+///
+/// Each run is built back to front on the global stack, which takes fewer
+/// and cheaper calls than unifying an open list element by element, and is
+/// then joined to the open tail of the runs before it.
+struct SolutionListWriter {
+    open_tail: term_t,
+    run_tail: term_t,
+    list: term_t,
+    head: term_t,
+    angles: term_t,
+}
+
+impl SolutionListWriter {
+    fn new(list: term_t) -> Self {
+        unsafe {
+            SolutionListWriter {
+                open_tail: fli::PL_copy_term_ref(list),
+                run_tail: fli::PL_new_term_ref(),
+                list: fli::PL_new_term_ref(),
+                head: fli::PL_new_term_ref(),
+                angles: fli::PL_new_term_refs(5),
+            }
+        }
+    }
+
+    /// Appends a run of answers: the joints, or `unreachable`.
+    fn write(&mut self, solutions: &[Option<Joints>]) -> Result<(), ()> {
+        if solutions.is_empty() {
+            return Ok(());
+        }
+        unsafe {
+            if fli::PL_put_variable(self.run_tail) == 0 {
+                return Err(());
+            }
+            let mut rest = self.run_tail;
+            for solution in solutions.iter().rev() {
+                match solution {
+                    Some(joints) => {
+                        for (index, angle) in joints.0.iter().enumerate() {
+                            if fli::PL_put_float(self.angles + index, *angle) == 0 {
+                                return Err(());
+                            }
+                        }
+                        if fli::PL_cons_functor_v(self.head, JOINTS.get(), self.angles) == 0 {
+                            return Err(());
+                        }
+                    }
+                    None => {
+                        if fli::PL_put_atom(self.head, UNREACHABLE.get()) == 0 {
+                            return Err(());
+                        }
+                    }
+                }
+                if fli::PL_cons_list(self.list, self.head, rest) == 0 {
+                    return Err(());
+                }
+                rest = self.list;
+            }
+            if fli::PL_unify(self.open_tail, self.list) == 0 || fli::PL_put_term(self.open_tail, self.run_tail) == 0 {
+                return Err(());
+            }
+        }
+        Ok(())
+    }
+
+    /// Closes the list; false if the answer does not unify.
+    fn finish(&self) -> bool {
+        unsafe { fli::PL_unify_nil(self.open_tail) != 0 }
+    }
+}
+
 predicates! {
     semidet fn rvm1_forward_native(context, joints_term, pose_term) {
         let scratch = Scratch::<5>::new();
@@ -112,20 +228,22 @@ predicates! {
     }
 
     semidet fn rvm1_backward_batch_native(context, poses_term, solutions_term) {
-        let scratch = Scratch::<5>::new();
-        let poses = read_list(poses_term.term_ptr(), |element| {
-            scratch.read_numbers(element, &POSE, "rvm1_pose").map(pose_from)
-        });
-        let poses = match poses {
-            Ok(poses) => poses,
+        let (reader, count) = match PoseListReader::new(poses_term.term_ptr()) {
+            Ok(started) => started,
             Err(fault) => return raise(context, fault),
         };
-        let solutions = backward_batch(&current_geometry(), &poses);
-        let ok = unify_list(solutions_term.term_ptr(), &solutions, |head, solution| match solution {
-            Some(joints) => unify_five_floats(head, &JOINTS, &joints.0),
-            None => unify_atom(head, &UNREACHABLE),
-        });
-        unify_result(context, ok)
+        let mut writer = SolutionListWriter::new(solutions_term.term_ptr());
+        let solved = backward_batch_streamed(
+            &current_geometry(),
+            count,
+            |run| reader.read(run).map_err(BatchError::Input),
+            |solutions| writer.write(solutions).map_err(|()| BatchError::Output),
+        );
+        match solved {
+            Ok(()) => unify_result(context, writer.finish()),
+            Err(BatchError::Input(fault)) => raise(context, fault),
+            Err(BatchError::Output) => unify_result(context, false),
+        }
     }
 
     semidet fn rvm1_geometry_native(context, geometry_term) {

@@ -4,7 +4,7 @@
 
 use crate::kinematics::{pose_from, pose_values, read_geometry, unify_result, GEOMETRY_TERM, JOINTS, POSE};
 use crate::terms::{raise, unify_five_floats, KnownAtom, Scratch};
-use proloop_core::kinematics::{backward, forward, nearest_solution, Joints};
+use proloop_core::kinematics::{forward, nearest_solution, preferred_solution, Joints};
 use proloop_core::rvm1::{Model, DEFAULT_SPEED, GRIP_TIME, NEST_JOINTS, SPEED_LEVELS, TOP_LINEAR_SPEED};
 use swipl::fli;
 use swipl::prelude::*;
@@ -75,7 +75,7 @@ predicates! {
             Err(fault) => return raise(context, fault),
         };
         let best = if is_atom(from_term, &NONE) {
-            backward(&geometry, &pose).preferred().map(|joints| joints.0)
+            preferred_solution(&geometry, &pose).map(|joints| joints.0)
         } else {
             let from = match scratch.read_numbers(from_term.term_ptr(), &JOINTS, "rvm1_joints") {
                 Ok(values) => values,

@@ -309,8 +309,3 @@ pub fn read_integer(term: term_t) -> Result<i64, Fault> {
         })
     }
 }
-
-/// Unifies `term` with an atom.
-pub fn unify_atom(term: term_t, atom: &KnownAtom) -> bool {
-    unsafe { fli::PL_unify_atom(term, atom.get()) != 0 }
-}

@@ -23,10 +23,10 @@ read the ctx(...) and s(...) terms of library(proloop/schedule/model).
 
 state_bound(Context, S, Cutoff, Bound) :-
     S = s(T, Started, Finished, Running, Ready, LastRank, Idle, _, _, _),
-    Context = ctx(P, _, _, _, _, After, _, Tails, AfterOrder, _),
+    Context = ctx(P, _, _, _, _, After, _, Tails, AfterOrder, Heads, _),
     foldl(running_bound(After), Running, T, B1),
     earliest_starts(Running, T, Idle, Base, Next),
-    foldl(ready_bound(LastRank, Base, Next, Tails), Ready, B1, B2),
+    foldl(ready_bound(LastRank, Base, Next, Heads, Tails), Ready, B1, B2),
     (   B2 >= Cutoff
     ->  Bound = B2
     ;   tail_load(AfterOrder, T, Started, Finished, Running, P, 0, B2, B3),
@@ -39,8 +39,9 @@ state_bound(Context, S, Cutoff, Bound) :-
 
 %   No unstarted task starts before Base; a ready task of lower rank than
 %   the last one started at T was passed over and waits for Next, the
-%   next completion.  An unstarted task that is not ready waits for a
-%   running predecessor, whose bound covers its tail.
+%   next completion; none starts before its head.  An unstarted task
+%   that is not ready waits for a running predecessor, whose bound
+%   covers its tail.
 
 earliest_starts([], T, _, T, T).
 earliest_starts([F-_|_], T, Idle, Base, F) :-
@@ -49,11 +50,12 @@ earliest_starts([F-_|_], T, Idle, Base, F) :-
     ;   Base = T
     ).
 
-ready_bound(LastRank, Base, Next, Tails, R-I, B0, B) :-
+ready_bound(LastRank, Base, Next, Heads, Tails, R-I, B0, B) :-
     arg(I, Tails, Tail),
+    arg(I, Heads, Head),
     (   R < LastRank
-    ->  B is max(B0, Next + Tail)
-    ;   B is max(B0, Base + Tail)
+    ->  B is max(B0, max(Next, Head) + Tail)
+    ;   B is max(B0, max(Base, Head) + Tail)
     ).
 
 running_bound(After, F-I, B0, B) :-
@@ -89,7 +91,7 @@ tail_load([q(Q, I, D, Bit)|Order], T, Started, Finished, Running, P, W0,
 
 window_bound(Context, S, Base, Next, Cutoff, Bound) :-
     S = s(T, Started, Finished, Running, Ready, LastRank, _, _, _, Work),
-    Context = ctx(P, N, Times, _, PredMasks, After, _, Tails, AfterOrder, Graph),
+    Context = ctx(P, N, Times, _, PredMasks, After, _, Tails, AfterOrder, Heads, Graph),
     arg(4, Graph, Preds),
     functor(Est, est, N),
     forall(( member(R-I, Ready), R < LastRank ), nb_setarg(I, Est, Next)),
@@ -99,7 +101,7 @@ window_bound(Context, S, Base, Next, Cutoff, Bound) :-
     ;   Latest is Cutoff - 1
     ),
     unstarted_ramps(1, u(N, Base, Started, Finished, Running, Times, Tails,
-                         Preds, PredMasks, Est, Latest),
+                         Preds, PredMasks, Est, Latest, Heads),
                     ramps(Early0, Early0, 0), ramps(Early1, Late1, Path)),
     (   Path >= Cutoff
     ->  Bound = Path
@@ -142,7 +144,7 @@ running_ramp(T, F-_, Events0-W0, Events-W) :-
 %   are known when it comes.  Env is
 %
 %     u(N, Base, Started, Finished, Running, Times, Tails, Preds,
-%       PredMasks, Est, Latest)
+%       PredMasks, Est, Latest, Heads)
 
 unstarted_ramps(I, Env, Ramps0, Ramps) :-
     arg(1, Env, N),
@@ -155,12 +157,13 @@ unstarted_ramps(I, Env, Ramps0, Ramps) :-
 
 unstarted_ramp(I, Env, Ramps0, Ramps) :-
     Env = u(_, Base, Started, Finished, _, Times, Tails, Preds, PredMasks, Est,
-            Latest),
+            Latest, Heads),
     (   Started /\ (1 << I) =:= 0
     ->  arg(I, Est, Skipped),
+        arg(I, Heads, Head),
         (   var(Skipped)
-        ->  S0 = Base
-        ;   S0 = Skipped
+        ->  S0 is max(Base, Head)
+        ;   S0 is max(Skipped, Head)
         ),
         arg(I, PredMasks, Mask),
         (   Mask /\ Finished =:= Mask
@@ -190,7 +193,7 @@ unstarted_ramp(I, Env, Ramps0, Ramps) :-
     ).
 
 pred_finish(Env, Pred, S0, S) :-
-    Env = u(_, _, Started, Finished, Running, Times, _, _, _, Est, _),
+    Env = u(_, _, Started, Finished, Running, Times, _, _, _, Est, _, _),
     Bit is 1 << Pred,
     (   Started /\ Bit =:= 0
     ->  arg(Pred, Est, E),
@@ -260,8 +263,7 @@ overloaded([X-Delta|Events], T, P, X0, Forced0, Slope0) :-
 %   tail-load bounds and the Fernandez–Bussell bound.
 
 root_bound(Context, Bound) :-
-    Context = ctx(P, N, Times, _, _, After, _, _, _, Graph),
-    Graph = graph(_, _, _, _, _, Heads, Tails, _),
+    Context = ctx(P, N, Times, _, _, After, _, Tails, _, Heads, _),
     findall(t(H, D, Q),
             ( between(1, N, I),
               arg(I, Heads, H), arg(I, Times, D), arg(I, After, Q) ),

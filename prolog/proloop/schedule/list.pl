@@ -67,7 +67,7 @@ best_list_schedule(Scheduler, Context, Bound, Stop, Incumbent) :-
 %   for none), after 500 runs or at the bound.
 
 perturbed_list_schedules(Scheduler, Context, Bound, Stop, Incumbent) :-
-    Context = ctx(_, N, Times, _, _, _, _, _, _, _),
+    Context = ctx(_, N, Times, _, _, _, _, _, _, _, _),
     Times =.. [_|Ts],
     sum_list(Ts, Work),
     Mean is max(1, Work rdiv max(1, N)),
@@ -94,7 +94,8 @@ perturbed_runs(Run, Scheduler, Context, Mean, Bound, Stop, Seed0, Incumbent) :-
     ).
 
 perturbed_context(Context0, Noise, Seed0, Seed, Context) :-
-    Context0 = ctx(_, N, _, _, _, _, _, Tails, _, _),
+    Context0 = ctx(_, N, _, _, _, _, _, _, _, _, Graph),
+    arg(7, Graph, Tails),
     findall(I, between(1, N, I), Tasks),
     foldl(noisy_key(Tails, Noise), Tasks, Keyed, Seed0, Seed),
     keysort(Keyed, Sorted),

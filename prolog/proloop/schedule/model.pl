@@ -10,6 +10,7 @@
 :- use_module(library(lists)).
 :- use_module(library(ordsets)).
 :- use_module(library(pairs)).
+:- use_module(heads).
 
 /** <module> The scheduler's model: search contexts and partial schedules
 
@@ -21,14 +22,17 @@ the modules of the scheduler, for speed, so their layout is documented
 here once:
 
     ctx(P, N, Times, Succs, PredMasks, After, Ranks, Tails, AfterOrder,
-        Graph)
+        Heads, Graph)
 
 P processors, N tasks, and arrays over task numbers: Times, Succs, the
-bit set of predecessors PredMasks, After (the tail minus the task's own
-time, i.e. the length of the longest chain that must follow it), Ranks
-(see with_priority/3) and Tails; AfterOrder is the list of
+bit set of predecessors PredMasks, Heads and After (lower bounds on the
+start of the task and on the time from its end to the end of the
+schedule, the chains before and after it strengthened by the load of
+library(proloop/schedule/heads)), Ranks (see with_priority/3) and Tails
+(After plus the task's own time); AfterOrder is the list of
 q(After, Task, Time, Bit) by decreasing After that the tail-load bound
-scans, and Graph the graph(...) term of problem_graph/2.
+scans, and Graph the graph(...) term of problem_graph/2, whose plain
+heads and tails the priorities rank by.
 */
 
 %!  search_context(+Graph, +P, +Priority, -Context) is det.
@@ -38,23 +42,24 @@ scans, and Graph the graph(...) term of problem_graph/2.
 %   with_priority/3).
 
 search_context(Graph, P, Priority, Context) :-
-    Graph = graph(N, _Names, Times, Preds, Succs, _Heads, Tails, _Index),
+    Graph = graph(N, _Names, Times, Preds, Succs, _Heads, _Tails, _Index),
+    load_heads(Graph, P, Heads, After),
     functor(PredMasks, masks, N),
-    functor(After, after, N),
+    functor(Tails, tails, N),
     forall(between(1, N, I),
            ( arg(I, Preds, Ps),
              foldl(add_bit, Ps, 0, Mask),
              nb_setarg(I, PredMasks, Mask),
-             arg(I, Tails, T), arg(I, Times, D),
-             Q is T - D,
-             nb_setarg(I, After, Q) )),
+             arg(I, After, Q), arg(I, Times, D),
+             T is Q + D,
+             nb_setarg(I, Tails, T) )),
     findall(Q-I, (between(1, N, I), arg(I, After, Q)), AfterPairs),
     sort(1, @>=, AfterPairs, AfterOrder0),
     findall(q(Q, I, D, Bit),
             ( member(Q-I, AfterOrder0), arg(I, Times, D), Bit is 1 << I ),
             AfterOrder),
     Context0 = ctx(P, N, Times, Succs, PredMasks, After, _, Tails,
-                   AfterOrder, Graph),
+                   AfterOrder, Heads, Graph),
     with_priority(Context0, Priority, Context).
 
 add_bit(I, M0, M) :-
@@ -68,7 +73,8 @@ add_bit(I, M0, M) :-
 %   list schedule always picks the lowest rank.
 
 with_priority(Context0, Priority, Context) :-
-    Context0 = ctx(_, N, _, Succs, _, _, _, Tails, _, _),
+    Context0 = ctx(_, N, _, Succs, _, _, _, _, _, _, Graph),
+    arg(7, Graph, Tails),
     findall(Key-I,
             ( between(1, N, I),
               priority_key(Priority, Tails, Succs, I, Key) ),
@@ -84,9 +90,9 @@ with_priority(Context0, Priority, Context) :-
 
 with_order(Context0, Order, Context) :-
     Context0 = ctx(P, N, Times, Succs, PredMasks, After, _, Tails,
-                   AfterOrder, Graph),
+                   AfterOrder, Heads, Graph),
     Context = ctx(P, N, Times, Succs, PredMasks, After, Ranks, Tails,
-                  AfterOrder, Graph),
+                  AfterOrder, Heads, Graph),
     functor(Ranks, ranks, N),
     foldl(set_rank(Ranks), Order, 1, _).
 
@@ -128,7 +134,7 @@ set_rank(Ranks, I, R, R1) :-
 %   State is the empty partial schedule at time 0.
 
 initial_state(Context, s(0, 0, 0, [], Ready, 0, P, [], N, Work)) :-
-    Context = ctx(P, N, Times, _, PredMasks, _, Ranks, _, _, _),
+    Context = ctx(P, N, Times, _, PredMasks, _, Ranks, _, _, _, _),
     findall(R-I,
             ( between(1, N, I), arg(I, PredMasks, 0), arg(I, Ranks, R) ),
             Ready0),
@@ -150,7 +156,7 @@ successor(Context, S0, S) :-
     Idle0 > 0,
     select(R-I, Ready0, Ready),
     R > LastRank,
-    Context = ctx(_, _, Times, _, _, _, _, _, _, _),
+    Context = ctx(_, _, Times, _, _, _, _, _, _, _, _),
     arg(I, Times, D),
     F is T + D,
     ord_add_element(Running0, F-I, Running),
@@ -163,7 +169,7 @@ successor(Context, S0, S) :-
 successor(Context, S0, S) :-
     S0 = s(T, Started, Finished0, [F-I|Running0], Ready0, _, Idle0, Starts,
            Left, Work),
-    Context = ctx(_, _, Times, Succs, PredMasks, _, Ranks, _, _, _),
+    Context = ctx(_, _, Times, Succs, PredMasks, _, Ranks, _, _, _, _),
     \+ ( Idle0 > 0,
          member(_-U, Ready0),
          arg(U, Times, D),

@@ -1,5 +1,7 @@
 :- module(proloop_schedule_propagation,
-          [ deadline_bound/5            % +Context, +Bound0, +Length, +Deadline, -Bound
+          [ deadline_bound/5,           % +Context, +Bound0, +Length, +Deadline, -Bound
+            new_shaving/1,              % -Shaving
+            shaved_bound/6              % +Context, +Bound0, +Length, +Stop, !Shaving, -Bound
           ]).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
@@ -71,8 +73,12 @@ deadline_refuted_in_time(Context, L, Deadline) :-
 %   can do in it.  It fails, refuting nothing, once Deadline has passed.
 
 deadline_refuted(Context, L, Deadline) :-
-    Context = ctx(P, N, Times, Succs, _, After, _, _, _, Graph),
-    Graph = graph(_, _, _, Preds, _, Heads, _, _),
+    deadline_windows(Context, L, Windows),
+    windows_refuted(Windows, Deadline).
+
+deadline_windows(Context, L, w(P, N, Times, Preds, Succs, Release, Due, Working)) :-
+    Context = ctx(P, N, Times, Succs, _, After, _, _, _, Heads, Graph),
+    arg(4, Graph, Preds),
     duplicate_term(Heads, Release),
     functor(Due, due, N),
     forall(between(1, N, I),
@@ -80,9 +86,7 @@ deadline_refuted(Context, L, Deadline) :-
              F is L - Q,
              nb_setarg(I, Due, F) )),
     findall(D-I, ( between(1, N, I), arg(I, Times, D), D > 0 ), Working0),
-    sort(1, @>=, Working0, Working),
-    windows_refuted(w(P, N, Times, Preds, Succs, Release, Due, Working),
-                    Deadline).
+    sort(1, @>=, Working0, Working).
 
 windows_refuted(Windows, Deadline) :-
     precedence_windows(Windows),
@@ -243,4 +247,110 @@ narrow_window(I, D, A, B, Slack, Release, Due, Outcome0, Outcome) :-
         nb_setarg(I, Due, F1),
         Outcome = narrowed
     ;   Outcome = Outcome1
+    ).
+
+
+                 /*******************************
+                 *            SHAVING           *
+                 *******************************/
+
+%!  new_shaving(-Shaving) is det.
+%
+%   Shaving is the state of shaved_bound/6 between calls, made anew for
+%   every problem: it is changed in place.
+
+new_shaving(Shaving) :-
+    duplicate_term(shaving(none, none), Shaving).
+
+%!  shaved_bound(+Context, +Bound0, +Length, +Stop, !Shaving, -Bound) is det.
+%
+%   Bound is Bound0 raised past every length below Length that shaving
+%   refutes, one length after the other, until the time Stop (`inf` for
+%   none).  Shaving tries each task at the very start and at the very
+%   end of its window: when propagation refutes the task starting
+%   there, the window loses that end.  A refutation costs a propagation
+%   for each task and end, more than deadline_bound/5 can spend on the
+%   lengths it gallops over, but it closes the last unit or two of gap
+%   that propagation alone leaves open.  When the time runs out the
+%   windows narrowed so far stay in Shaving (from new_shaving/1), and
+%   the next call for the same length goes on with them.
+
+shaved_bound(Context, Bound0, Length, Stop, Shaving, Bound) :-
+    (   Bound0 < Length,
+        before(Stop),
+        (   Shaving = shaving(Bound0, Windows0),
+            Windows0 \== none
+        ->  Windows = Windows0
+        ;   deadline_windows(Context, Bound0, Windows)
+        ),
+        (   windows_refuted(Windows, Stop)
+        ->  true
+        ;   shaving_refutes(Windows, Stop)
+        ->  true
+        ;   before(Stop)
+        ->  fail
+        ;   nb_setarg(1, Shaving, Bound0),
+            nb_setarg(2, Shaving, Windows),
+            fail
+        )
+    ->  Bound1 is Bound0 + 1,
+        shaved_bound(Context, Bound1, Length, Stop, Shaving, Bound)
+    ;   Bound = Bound0
+    ).
+
+%   shaving_refutes(+Windows, +Stop) is semidet: shaving every window
+%   until none narrows refutes the length of Windows.  The longest
+%   tasks go first: they narrow their neighbours most.
+
+shaving_refutes(Windows, Stop) :-
+    Windows = w(_, _, _, _, _, _, _, Working),
+    foldl(shave_task(Windows, Stop), Working, stable, Outcome),
+    (   Outcome == refuted
+    ->  true
+    ;   Outcome == narrowed,
+        shaving_refutes(Windows, Stop)
+    ).
+
+shave_task(_, _, _, refuted, refuted) :-
+    !.
+shave_task(Windows, Stop, D-I, Outcome0, Outcome) :-
+    (   before(Stop)
+    ->  shave_end(start, Windows, Stop, D, I, 0, Outcome0, Outcome1),
+        shave_end(finish, Windows, Stop, D, I, 0, Outcome1, Outcome)
+    ;   Outcome = Outcome0
+    ).
+
+%   shave_end(+End, +Windows, +Stop, +D, +I, +K, +Outcome0, -Outcome)
+%   probes task I starting within K of its release (End = start) or
+%   finishing within K of its due time (End = finish).  A refuted probe
+%   cuts those K+1 units off the window and the next probe takes twice
+%   as many, so a long stretch goes in few probes.
+
+shave_end(_, _, _, _, _, _, refuted, refuted) :-
+    !.
+shave_end(End, Windows, Stop, D, I, K, Outcome0, Outcome) :-
+    Windows = w(P, N, Times, Preds, Succs, Release, Due, Working),
+    arg(I, Release, R),
+    arg(I, Due, F),
+    (   R + D + K < F,
+        duplicate_term(Release-Due, Release1-Due1),
+        (   End == start
+        ->  F1 is R + D + K,
+            nb_setarg(I, Due1, F1)
+        ;   R1 is F - D - K,
+            nb_setarg(I, Release1, R1)
+        ),
+        windows_refuted(w(P, N, Times, Preds, Succs, Release1, Due1, Working), Stop)
+    ->  (   End == start
+        ->  R2 is R + K + 1,
+            nb_setarg(I, Release, R2)
+        ;   F2 is F - K - 1,
+            nb_setarg(I, Due, F2)
+        ),
+        (   windows_refuted(Windows, Stop)
+        ->  Outcome = refuted
+        ;   K1 is 2 * K + 1,
+            shave_end(End, Windows, Stop, D, I, K1, narrowed, Outcome)
+        )
+    ;   Outcome = Outcome0
     ).

@@ -72,8 +72,7 @@ resource_bit(Resources, R, M0, M) :-
 %   of them and before the shortest chain after any of them.
 
 resource_bound(Context, Masks, Bound0, Bound) :-
-    Context = ctx(_, N, Times, _, _, After, _, _, _, Graph),
-    Graph = graph(_, _, _, _, _, Heads, _, _),
+    Context = ctx(_, N, Times, _, _, After, _, _, _, Heads, _),
     findall(M, ( between(1, N, I), arg(I, Masks, M), M =\= 0 ), Ms),
     foldl(bit_union, Ms, 0, All),
     Top is msb(All),
@@ -103,7 +102,7 @@ bit_union(M, U0, U) :-
 %   busy.
 
 resource_list_schedule(Masks, Context, Length, Starts) :-
-    Context = ctx(P, N, _, _, PredMasks, _, Ranks, _, _, _),
+    Context = ctx(P, N, _, _, PredMasks, _, Ranks, _, _, _, _),
     findall(R-I, ( between(1, N, I), arg(I, PredMasks, 0), arg(I, Ranks, R) ), Ready0),
     sort(Ready0, Ready),
     resource_steps(r(0, Ready, [], 0, 0, P, []), Masks, Context, Length, Starts).
@@ -129,7 +128,7 @@ start_ready([R-I|Ready0], Masks, Context, T, Busy0-Idle0-Running0-Starts0, Ready
     arg(I, Masks, M),
     (   Idle0 > 0,
         M /\ Busy0 =:= 0
-    ->  Context = ctx(_, _, Times, _, _, _, _, _, _, _),
+    ->  Context = ctx(_, _, Times, _, _, _, _, _, _, _, _),
         arg(I, Times, D),
         F is T + D,
         Busy1 is Busy0 \/ M,
@@ -154,7 +153,7 @@ finish_task(Masks, I, Finished0-Busy0-Idle0, Finished-Busy-Idle) :-
     Idle is Idle0 + 1.
 
 newly_ready(Done, Context, Finished, Ready0, Ready) :-
-    Context = ctx(_, _, _, Succs, PredMasks, _, Ranks, _, _, _),
+    Context = ctx(_, _, _, Succs, PredMasks, _, Ranks, _, _, _, _),
     findall(R-J,
             ( member(I, Done), arg(I, Succs, Js), member(J, Js),
               arg(J, PredMasks, PM), PM /\ \ Finished =:= 0,

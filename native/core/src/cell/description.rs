@@ -95,6 +95,30 @@ impl ArmSpec {
             urdf: None,
         }
     }
+
+    /// A point in cell coordinates in the arm's base frame, the frame of
+    /// its `MP` and `PD` commands and `WH` replies: the base is its
+    /// origin, turned by the yaw about the vertical axis.
+    pub fn to_arm(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+        let [bx, by, bz] = self.base;
+        let [ax, ay] = turned(-self.yaw, [x - bx, y - by]);
+        [ax, ay, z - bz]
+    }
+
+    /// A point in the arm's base frame in cell coordinates: the inverse
+    /// of [`ArmSpec::to_arm`].
+    pub fn to_cell(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
+        let [bx, by, bz] = self.base;
+        let [dx, dy] = turned(self.yaw, [x, y]);
+        [bx + dx, by + dy, bz + z]
+    }
+}
+
+/// `(x, y)` turned about the origin by `degrees`, counter-clockwise seen
+/// from above.
+fn turned(degrees: f64, [x, y]: [f64; 2]) -> [f64; 2] {
+    let (sin, cos) = degrees.to_radians().sin_cos();
+    [x * cos - y * sin, x * sin + y * cos]
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -466,8 +490,7 @@ impl Description {
     }
 }
 
-/// Descriptions for the tests of the cell, one call an item.
-#[cfg(test)]
+/// Descriptions one call an item: the shipped cells and the tests.
 pub(crate) mod build {
     use super::*;
 
@@ -651,6 +674,21 @@ mod tests {
             ..ConveyorSpec::new("c", [0.0, 0.0], [100.0, 0.0])
         });
         assert_eq!(kind(narrow), Malformed);
+    }
+
+    #[test]
+    fn arm_frames_turn_and_shift_both_ways() {
+        let Item::Arm(facing_back) = arm("arm2", [700.0, 0.0, 10.0], 180.0) else {
+            unreachable!()
+        };
+        let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|i| (a[i] - b[i]).abs() < 1e-9);
+        assert!(close(facing_back.to_arm([350.0, 0.0, 115.0]), [350.0, 0.0, 105.0]));
+        assert!(close(facing_back.to_arm([700.0, -330.0, 110.0]), [0.0, 330.0, 100.0]));
+        let Item::Arm(turned) = arm("a", [10.0, 20.0, 0.0], 37.0) else {
+            unreachable!()
+        };
+        let point = [123.0, -45.0, 67.0];
+        assert!(close(turned.to_cell(turned.to_arm(point)), point));
     }
 
     #[test]

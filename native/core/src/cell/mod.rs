@@ -22,6 +22,7 @@ pub mod description;
 pub mod events;
 pub mod reader;
 pub mod shared;
+pub mod shipped;
 pub(crate) mod svg;
 pub(crate) mod thread_watch;
 pub(crate) mod trajectory;
@@ -41,6 +42,17 @@ use std::path::PathBuf;
 use trajectory::Trajectory;
 use world::World;
 pub use world::{WorkpieceState, STEP};
+
+/// A length or a time as the bindings answer it: rounded to a millionth
+/// (a micrometre, a microsecond), as a float; figures beyond a billion
+/// are left as they are, where rounding would overflow.
+pub fn rounded(value: f64) -> f64 {
+    if value.abs() < 1e9 {
+        (value * 1e6).round() / 1e6 + 0.0
+    } else {
+        value
+    }
+}
 
 /// Tool paths keep at most this many points per arm.
 const MAX_PATH_POINTS: usize = 50_000;
@@ -313,6 +325,21 @@ impl Cell {
     /// How many events happened before the first one [`Cell::events`] has.
     pub fn events_dropped(&self) -> u64 {
         self.events_dropped
+    }
+
+    /// The events from number `from` on, counting every event the cell
+    /// recorded from 0, and, when the log no longer keeps some of those,
+    /// how many are gone with the time of the first event it keeps (the
+    /// cell's time when it keeps none).
+    pub fn events_from(&self, from: u64) -> (&[Event], Option<(f64, u64)>) {
+        let dropped = self.events_dropped;
+        let kept = self.events.len();
+        let start = usize::try_from(from.saturating_sub(dropped)).map_or(kept, |start| start.min(kept));
+        let discarded = (from < dropped).then(|| {
+            let time = self.events.first().map_or(self.time(), |event| event.time);
+            (time, dropped - from)
+        });
+        (&self.events[start..], discarded)
     }
 
     fn record(&mut self, kind: EventKind) {
@@ -650,6 +677,15 @@ mod tests {
         Cell::open(description, &CellOptions::default()).unwrap()
     }
 
+    #[test]
+    fn figures_are_rounded_to_a_millionth() {
+        assert_eq!(rounded(0.30000000000000004), 0.3);
+        assert_eq!(rounded(2.0), 2.0);
+        assert_eq!(rounded(249.99998474121094), 249.999985);
+        assert_eq!(rounded(-0.0000001).to_bits(), 0.0f64.to_bits(), "no negative zero");
+        assert_eq!(rounded(1.0e300), 1.0e300);
+    }
+
     fn kinds(cell: &Cell) -> Vec<&'static str> {
         cell.events().iter().map(|e| e.kind.name()).collect()
     }
@@ -812,6 +848,12 @@ mod tests {
         }
         assert!(c.events().len() >= 100 && c.events().len() <= 200);
         assert_eq!(c.events_dropped() + c.events().len() as u64, 1_000);
+        let (latest, none_gone) = c.events_from(999);
+        assert_eq!((latest.len(), none_gone), (1, None));
+        let (all_kept, gone) = c.events_from(0);
+        assert_eq!(all_kept.len(), c.events().len());
+        assert_eq!(gone, Some((all_kept[0].time, c.events_dropped())));
+        assert!(c.events_from(u64::MAX).0.is_empty());
         let too_small = CellOptions {
             event_log: 1,
             ..CellOptions::default()

@@ -9,11 +9,8 @@
 //! elbow up before elbow down.
 
 use super::{normalize_degrees, Geometry, Joints, Pose};
-use std::num::NonZeroUsize;
-
-/// Below this many poses a batch is solved on the calling thread: starting
-/// threads costs more than it saves.
-pub const PARALLEL_BATCH_THRESHOLD: usize = 4096;
+use std::convert::Infallible;
+use std::ops::ControlFlow;
 
 /// The solutions of one pose, preferred first (at most four, no allocation).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +52,31 @@ impl Solutions {
 /// Every joint vector inside the limits that puts the tool at `pose`.
 pub fn backward(geometry: &Geometry, pose: &Pose) -> Solutions {
     let mut solutions = Solutions::empty();
+    let ControlFlow::Continue(()) = each_solution(geometry, pose, |candidate| {
+        if !solutions.as_slice().contains(&candidate) {
+            solutions.push(candidate);
+        }
+        ControlFlow::<Infallible>::Continue(())
+    });
+    solutions
+}
+
+/// The first of the solutions of [`backward`], found without looking for
+/// the others; `None` if the pose is out of reach.
+pub fn preferred_solution(geometry: &Geometry, pose: &Pose) -> Option<Joints> {
+    match each_solution(geometry, pose, ControlFlow::Break) {
+        ControlFlow::Break(joints) => Some(joints),
+        ControlFlow::Continue(()) => None,
+    }
+}
+
+/// Calls `found` with each candidate inside the limits, preferred first,
+/// until it breaks.
+fn each_solution<B>(
+    geometry: &Geometry,
+    pose: &Pose,
+    mut found: impl FnMut(Joints) -> ControlFlow<B>,
+) -> ControlFlow<B> {
     let azimuth = pose.y.atan2(pose.x).to_degrees();
     let radial = (pose.x * pose.x + pose.y * pose.y).sqrt();
     // Pitch and roll are reduced first so that huge angles stay exact.
@@ -83,13 +105,10 @@ pub fn backward(geometry: &Geometry, pose: &Pose) -> Solutions {
             cos_pitch: cos_plane_pitch,
         };
         solve_plane(geometry, &target, |shoulder, elbow, wrist_pitch| {
-            let candidate = Joints([waist, shoulder, elbow, wrist_pitch, roll]);
-            if !solutions.as_slice().contains(&candidate) {
-                solutions.push(candidate);
-            }
-        });
+            found(Joints([waist, shoulder, elbow, wrist_pitch, roll]))
+        })?;
     }
-    solutions
+    ControlFlow::Continue(())
 }
 
 /// Where the tool centre point must be in the arm plane, and how the tool
@@ -104,8 +123,12 @@ struct PlaneTarget {
 
 /// Calls `found(shoulder, elbow, wrist_pitch)` for the elbow-up and then the
 /// elbow-down solution of the arm plane, each only if its angles lie inside
-/// their ranges.
-fn solve_plane(geometry: &Geometry, target: &PlaneTarget, mut found: impl FnMut(f64, f64, f64)) {
+/// their ranges, until it breaks.
+fn solve_plane<B>(
+    geometry: &Geometry,
+    target: &PlaneTarget,
+    mut found: impl FnMut(f64, f64, f64) -> ControlFlow<B>,
+) -> ControlFlow<B> {
     const COSINE_SLACK: f64 = 1e-12;
     let hand = geometry.hand_length();
     let wrist_reach = target.reach - hand * target.cos_pitch;
@@ -114,7 +137,7 @@ fn solve_plane(geometry: &Geometry, target: &PlaneTarget, mut found: impl FnMut(
     let cos_elbow =
         (wrist_reach * wrist_reach + wrist_height * wrist_height - upper * upper - fore * fore) / (2.0 * upper * fore);
     if !cos_elbow.is_finite() || cos_elbow.abs() > 1.0 + COSINE_SLACK {
-        return;
+        return ControlFlow::Continue(());
     }
     let cos_elbow = cos_elbow.clamp(-1.0, 1.0);
     let sin_elbow_magnitude = (1.0 - cos_elbow * cos_elbow).sqrt();
@@ -139,33 +162,10 @@ fn solve_plane(geometry: &Geometry, target: &PlaneTarget, mut found: impl FnMut(
         }
         let wrist_pitch = normalize_degrees(target.pitch - shoulder - elbow);
         if pitch_range.contains(wrist_pitch) {
-            found(shoulder, elbow, wrist_pitch);
+            found(shoulder, elbow, wrist_pitch)?;
         }
     }
-}
-
-/// The preferred solution of each pose, or `None` where it is unreachable.
-///
-/// Large batches are split over the available cores; the result is the same
-/// as solving the poses one by one.
-pub fn backward_batch(geometry: &Geometry, poses: &[Pose]) -> Vec<Option<Joints>> {
-    let solve = |pose: &Pose| backward(geometry, pose).preferred();
-    let workers = std::thread::available_parallelism().map_or(1, NonZeroUsize::get);
-    if poses.len() < PARALLEL_BATCH_THRESHOLD || workers == 1 {
-        return poses.iter().map(solve).collect();
-    }
-    let chunk = poses.len().div_ceil(workers);
-    let mut results = vec![None; poses.len()];
-    std::thread::scope(|scope| {
-        for (inputs, outputs) in poses.chunks(chunk).zip(results.chunks_mut(chunk)) {
-            scope.spawn(move || {
-                for (pose, out) in inputs.iter().zip(outputs) {
-                    *out = solve(pose);
-                }
-            });
-        }
-    });
-    results
+    ControlFlow::Continue(())
 }
 
 /// The largest turn of any one joint between two joint vectors (degrees).
@@ -308,23 +308,23 @@ mod tests {
     }
 
     #[test]
-    fn batch_agrees_with_single_calls_serial_and_parallel() {
-        let geometry = Geometry::default();
-        let mut random = SplitMix(42);
-        for count in [10, PARALLEL_BATCH_THRESHOLD * 2 + 3] {
-            let poses: Vec<Pose> = (0..count)
-                .map(|i| {
-                    if i % 7 == 0 {
-                        Pose::new(5000.0, 0.0, 0.0, 0.0, 0.0)
-                    } else {
-                        forward(&geometry, &random.joints_within(&geometry))
-                    }
-                })
-                .collect();
-            let batch = backward_batch(&geometry, &poses);
-            assert_eq!(batch.len(), poses.len());
-            for (pose, result) in poses.iter().zip(&batch) {
-                assert_eq!(*result, backward(&geometry, pose).preferred());
+    fn preferred_solution_is_the_first_of_all() {
+        let mut wide = Geometry::default();
+        wide.limits[0] = super::super::JointRange::new(-180.0, 180.0);
+        wide.limits[2].upper = 110.0;
+        wide.limits[3] = super::super::JointRange::new(-180.0, 180.0);
+        let mut random = SplitMix(7);
+        for geometry in [Geometry::default(), wide] {
+            for index in 0..5000 {
+                let pose = if index % 10 == 0 {
+                    Pose::new(5000.0, 0.0, 0.0, 0.0, 0.0)
+                } else {
+                    forward(&geometry, &random.joints_within(&geometry))
+                };
+                assert_eq!(
+                    preferred_solution(&geometry, &pose),
+                    backward(&geometry, &pose).preferred()
+                );
             }
         }
     }

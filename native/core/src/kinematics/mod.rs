@@ -10,10 +10,12 @@
 //! the base axis) and roll. This is the pose `MP` takes and `WH` reports.
 
 mod backward;
+mod batch;
 mod forward;
 mod geometry;
 
-pub use backward::{backward, backward_batch, largest_turn, nearest_solution, Solutions, PARALLEL_BATCH_THRESHOLD};
+pub use backward::{backward, largest_turn, nearest_solution, preferred_solution, Solutions};
+pub use batch::{backward_batch, backward_batch_streamed, PARALLEL_BATCH_THRESHOLD};
 pub use forward::forward;
 pub use geometry::{Geometry, GeometryError, JointRange, JOINT_NAMES, MAX_LENGTH};
 
@@ -22,7 +24,7 @@ pub use geometry::{Geometry, GeometryError, JointRange, JOINT_NAMES, MAX_LENGTH}
 pub struct Joints(pub [f64; 5]);
 
 /// Tool pose: position in mm, pitch and roll in degrees.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pose {
     pub x: f64,
     pub y: f64,
@@ -47,6 +49,21 @@ pub fn normalize_degrees(angle: f64) -> f64 {
     if angle > -180.0 && angle <= 180.0 {
         return angle; // nearly every angle already is: spare the division
     }
+    // Short of -360 and up to 540 one shift gives what the remainder below
+    // does, bit for bit (angle and 360 lie within a factor of two), and the
+    // sum of two reduced angles, a turned waist say, always lies there.
+    // (At -360 the remainder keeps the sign of its zero: -0.)
+    if angle > 180.0 && angle <= 540.0 {
+        return angle - 360.0;
+    }
+    if angle > -360.0 && angle <= -180.0 {
+        return angle + 360.0;
+    }
+    reduce_by_remainder(angle)
+}
+
+/// [`normalize_degrees`] for any angle, through the remainder of a division.
+fn reduce_by_remainder(angle: f64) -> f64 {
     let wrapped = angle % 360.0;
     if wrapped > 180.0 {
         wrapped - 360.0
@@ -65,7 +82,7 @@ pub fn first_non_finite(values: &[f64]) -> Option<usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::normalize_degrees;
+    use super::{normalize_degrees, reduce_by_remainder};
 
     #[test]
     fn normalize_maps_into_half_open_range() {
@@ -75,6 +92,22 @@ mod tests {
         assert_eq!(normalize_degrees(-190.0), 170.0);
         assert_eq!(normalize_degrees(720.0 + 45.0), 45.0);
         assert_eq!(normalize_degrees(0.0), 0.0);
+    }
+
+    #[test]
+    fn one_shift_agrees_with_the_remainder() {
+        let edges = [180.0, 360.0, 540.0, -180.0, -360.0, -540.0];
+        let nearby = edges
+            .iter()
+            .flat_map(|&edge: &f64| [edge.next_down(), edge, edge.next_up()]);
+        let spread = (0..=200_000).map(|step| -600.0 + 1200.0 * f64::from(step) / 200_000.0 + 1e-7);
+        for angle in nearby.chain(spread) {
+            assert_eq!(
+                normalize_degrees(angle).to_bits(),
+                reduce_by_remainder(angle).to_bits(),
+                "{angle}"
+            );
+        }
     }
 
     #[test]
