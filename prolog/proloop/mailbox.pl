@@ -66,15 +66,14 @@ scans.
 % number goes back to its start.  So a range never has holes, and the
 % numbers stay small.
 %
-% Non-backtrackable global variable '$proloop_requests': the outstanding
-% lists of the thread, an array whose argument Local+1 is r(Id, Queue,
-% Receiver, Thread, Job) for the list Local, posted as request Id to the
-% mailbox Queue of Receiver, served by Thread, with a copy of its Job; a
-% free argument is unbound or `free`.  The array is changed in place
-% with nb_setarg/3 and doubles when a list needs an argument beyond it,
-% so a post costs the same however many lists are outstanding.
-%
 % Thread-local:
+%   - request_(Local, Id, Queue, Receiver, Thread, Job): the outstanding
+%     list Local, posted as request Id to the mailbox Queue of Receiver,
+%     served by Thread, with the sender's copy of its Job.  Asserted
+%     newest first, so that the lists to one queue come newest first;
+%     indexed on the local number and on the queue, so that a post costs
+%     the same however many lists are outstanding, and the lists to one
+%     queue are found without going through the others.
 %   - parked_(Local, Record): the answer of list Local, received or
 %     computed before the sync that settles it (by an inner activation's
 %     sync, or by a sync that was interrupted).  The term Id-Result is in
@@ -88,6 +87,7 @@ scans.
 % from that of a list settled before under the same number.
 
 :- thread_local
+    request_/6,
     parked_/2.
 
 % Shared:
@@ -117,60 +117,6 @@ counter(Name, Value) :-
     ->  Value = Value0
     ;   Value = 0
     ).
-
-record_request(Local, Request) :-
-    I is Local + 1,
-    (   nb_current('$proloop_requests', Requests),
-        arg(I, Requests, _)
-    ->  nb_setarg(I, Requests, Request)
-    ;   grow_requests(I, Requests),
-        nb_setarg(I, Requests, Request)
-    ).
-
-grow_requests(I, Requests) :-
-    (   nb_current('$proloop_requests', Old)
-    ->  Old =.. [requests|Kept]
-    ;   Kept = []
-    ),
-    length(Kept, Size0),
-    Size is max(16, max(I, 2 * Size0)),
-    Extra is Size - Size0,
-    length(Free, Extra),
-    append(Kept, Free, Arguments),
-    New =.. [requests|Arguments],
-    nb_setval('$proloop_requests', New),
-    nb_getval('$proloop_requests', Requests).
-
-%   request(?Local, ?Id, ?Queue, ?Receiver, ?Thread, ?Job) is nondet:
-%   an outstanding list of this thread, newest first.  Job is the
-%   stored copy: whoever runs it copies it again.
-
-request(Local, Id, Queue, Receiver, Thread, Job) :-
-    nb_current('$proloop_requests', Requests),
-    (   integer(Local)
-    ->  I is Local + 1,
-        arg(I, Requests, Request),
-        nonvar(Request)
-    ;   counter('$proloop_next', Next),
-        newest_first(Next, Requests, Local, Request)
-    ),
-    Request = r(Id, Queue, Receiver, Thread, Job).
-
-newest_first(Next, Requests, Local, Request) :-
-    Next > 0,
-    Last is Next - 1,
-    (   arg(Next, Requests, Request0),
-        nonvar(Request0),
-        Request0 \== free,
-        Local = Last,
-        Request = Request0
-    ;   newest_first(Last, Requests, Local, Request)
-    ).
-
-forget_request(Local) :-
-    nb_getval('$proloop_requests', Requests),
-    I is Local + 1,
-    nb_setarg(I, Requests, free).
 
 templates(Templates) :-
     (   nb_current('$proloop_templates', Templates0),
@@ -205,7 +151,7 @@ post_request(Receiver, Me, Job, Local, Id) :-
     counter('$proloop_next', Local),
     fresh_number(proloop_request, Id),
     with_mutex(proloop_mailbox, queue_request(Receiver, reply(Me, Local), Id, Job, Queue, Thread)),
-    record_request(Local, r(Id, Queue, Receiver, Thread, Job)),
+    asserta(request_(Local, Id, Queue, Receiver, Thread, Job)),
     Next is Local + 1,
     nb_linkval('$proloop_next', Next).
 
@@ -433,7 +379,7 @@ fill_parked(L, End, Start, Slots, Qs0, Qs, P0, P) :-
     (   L =:= End
     ->  Qs = Qs0,
         P = P0
-    ;   request(L, Id, Queue, Receiver, Thread, _),
+    ;   request_(L, Id, Queue, Receiver, Thread, _),
         !,
         (   parked_answer(L, Id, Result)
         ->  I is L - Start + 1,
@@ -485,7 +431,7 @@ busy(Queue) :-
     \+ queued_(Id, _, _).
 
 take_one(Queue, Take) :-
-    request(L, Id, Queue, _, _, Job),
+    request_(L, Id, Queue, _, _, Job),
     (   retract(queued_(Id, Queue, _))
     ->  Take = claim(L, Id, Job)
     ;   !,
@@ -607,7 +553,7 @@ keep_unsettled(_, plan(_, _, _, Claims), Start, Slots) :-
              park(L, Id, Result) )).
 
 give_back(Me, L, Id, Job) :-
-    request(L, Id, Queue, Receiver, _, _),
+    request_(L, Id, Queue, Receiver, _, _),
     !,
     with_mutex(proloop_mailbox, requeue(Me, L, Id, Job, Queue, Receiver)).
 
@@ -661,25 +607,11 @@ settle(Start, End, Slots) :-
 
 forget_range(Start, End) :-
     forget_requests(Start, End),
-    nb_linkval('$proloop_next', Start),
-    (   Start =:= 0
-    ->  shrink_requests
-    ;   true
-    ).
-
-% A thread that had many lists outstanding and has none left gives the
-% array back.
-shrink_requests :-
-    (   nb_current('$proloop_requests', Requests),
-        functor(Requests, _, Size),
-        Size > 1024
-    ->  nb_delete('$proloop_requests')
-    ;   true
-    ).
+    nb_linkval('$proloop_next', Start).
 
 forget_requests(L, End) :-
     (   L < End
-    ->  forget_request(L),
+    ->  retract(request_(L, _, _, _, _, _)),
         L1 is L + 1,
         forget_requests(L1, End)
     ;   true

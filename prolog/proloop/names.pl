@@ -83,22 +83,30 @@ fresh_name(Name) :-
 %   never given in this process, and larger than every number it gave
 %   the calling thread before.  Each thread takes its numbers from a
 %   block of its own, which it reserves with one update of the shared
-%   flag Counter, so that a number costs no update of shared state.
+%   flag Counter, so that a number costs no update of shared state.  The
+%   thread keeps the next number and the end of its block in global
+%   variables, integers that nb_linkval/2 stores with nothing to copy.
 
 fresh_number(Counter, Number) :-
-    (   nb_current(Counter, Block),
-        Block = block(Number0, End),
+    block_keys(Counter, NextKey, EndKey),
+    (   nb_current(NextKey, Number0),
+        nb_current(EndKey, End),
         Number0 < End
-    ->  Number = Number0,
-        Next is Number + 1,
-        nb_setarg(1, Block, Next)
+    ->  Number = Number0
     ;   fresh_block(Size),
         flag(Counter, Start, Start + Size),
         Number is Start + 1,
-        Next is Number + 1,
         End is Number + Size,
-        nb_setval(Counter, block(Next, End))
-    ).
+        nb_linkval(EndKey, End)
+    ),
+    Next is Number + 1,
+    nb_linkval(NextKey, Next).
+
+block_keys(proloop_fresh_name, '$proloop_name_next', '$proloop_name_end') :- !.
+block_keys(proloop_request, '$proloop_request_next', '$proloop_request_end') :- !.
+block_keys(Counter, NextKey, EndKey) :-
+    atom_concat(Counter, '$next', NextKey),
+    atom_concat(Counter, '$end', EndKey).
 
 fresh_block(64).
 

@@ -19,9 +19,8 @@ use std::sync::{mpsc, Mutex, OnceLock};
 const RUN_LENGTH: usize = 1024;
 
 /// Below this many poses a batch is solved on the calling thread: starting
-/// a thread costs more than it saves. (Measured: with two runs the other
-/// core saves about what starting it costs; from three on it gains.)
-pub const PARALLEL_BATCH_THRESHOLD: usize = 3 * RUN_LENGTH;
+/// a thread costs more than it saves.
+pub const PARALLEL_BATCH_THRESHOLD: usize = 4096;
 
 /// The preferred solution of each pose, or `None` where it is unreachable.
 ///
