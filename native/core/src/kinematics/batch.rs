@@ -5,8 +5,9 @@
 //! say), and converting a pose there costs about as much as solving it. So
 //! the calling thread converts: it reads the poses run by run and hands each
 //! run to the other cores as soon as it is read, then writes the solutions
-//! back in order, solving a run itself whenever no other core has taken it
-//! yet. Conversion and solving then overlap instead of adding up.
+//! back in order as they come, solving a run itself only when it would
+//! otherwise wait. Conversion and solving then overlap instead of adding
+//! up.
 
 use super::{preferred_solution, Geometry, Joints, Pose};
 use std::convert::Infallible;
