@@ -294,7 +294,7 @@ proloop_messages:remote_detached(Receiver, Messages) :-
 proloop_messages:stop_robots :-
     (   session_(_)
     ->  forall(called_(Node), catch(net_stop_native(Node), _, true)),
-        stop_serving(any)
+        stop_serving(everyone)
     ;   true
     ).
 
@@ -415,7 +415,7 @@ take(report(_From, Payload)) :-
     ;   true
     ).
 take(stop(From)) :-
-    stop_serving(From).
+    stop_serving(peer(From)).
 
 %   serving(+From, :Goal): Goal runs the work of the peer From, which
 %   that peer's emergency stop interrupts (stop_serving/1).
@@ -425,19 +425,21 @@ serving(From, Goal) :-
         Goal,
         nb_setval(proloop_net_serving, '')).
 
-%   Every serving thread checks in itself whether it runs work of From:
-%   the one to stop is known only there, at that moment.
-stop_serving(From) :-
+%   stop_serving(+Whose): Whose is peer(Node) or `everyone`.  Every
+%   serving thread checks in itself whether it runs such work: the one
+%   to stop is known only there, at that moment.
+stop_serving(Whose) :-
     forall(server_(Thread, _, _),
-           catch(thread_signal(Thread, proloop_net:stop_if_serving(From)), _, true)).
+           catch(thread_signal(Thread, proloop_net:stop_if_serving(Whose)), _, true)).
 
 :- public stop_if_serving/1.
 
-stop_if_serving(From) :-
+stop_if_serving(Whose) :-
     (   nb_current(proloop_net_serving, Serving),
-        (   From == any
-        ->  Serving \== ''
-        ;   Serving == From
+        Serving \== '',
+        (   Whose == everyone
+        ->  true
+        ;   Whose == peer(Serving)
         )
     ->  throw(proloop_stopped)
     ;   true
