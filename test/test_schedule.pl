@@ -245,6 +245,26 @@ test(list_is_not_searched) :-
     S = schedule(Length, 843, feasible, _),
     Length > 843.
 
+%   A list schedule builds the load-aware heads only when the plain
+%   chains do not prove it; either way its bound is the root bound.  On
+%   rand0100 at P = 3 the critical path and the load bounds stay below
+%   121 and only the load-aware heads prove the list schedule optimal.
+test(list_bound_is_root_bound,
+     forall(( member(Graph-P, ['50/rand0100.stg'-3, '50/rand0110.stg'-8,
+                               '50/rand0000.stg'-16, 'robot.stg'-5]),
+              member(A, [list(cp_misf), list(hlfet)]) ))) :-
+    stg(Graph, Problem),
+    schedule(Problem, P, schedule(Length, Lower, Status, _), [algorithm(A)]),
+    schedule_lower_bound(Problem, P, Root),
+    (   Status == optimal
+    ->  assertion(Lower-Root == Length-Length)
+    ;   assertion(Lower == Root)
+    ).
+
+test(list_proven_by_load_heads, [Length-Lower-Status == 121-121-optimal]) :-
+    stg('50/rand0100.stg', Problem),
+    schedule(Problem, 3, schedule(Length, Lower, Status, _), [algorithm(list(cp_misf))]).
+
 test(bad_algorithm, [error(domain_error(schedule_algorithm, magic))]) :-
     schedule(problem([], []), 2, _, [algorithm(magic)]).
 

@@ -12,11 +12,11 @@
 :- use_module(library(option)).
 :- use_module(library(proloop/task_graph)).
 :- use_module(library(proloop/deadline), [must_be_timeout/1]).
-:- use_module(schedule/model, [search_context/4, with_priority/3]).
+:- use_module(schedule/model, [search_context/4, chain_context/4, with_priority/3]).
 :- use_module(schedule/list).
 :- use_module(schedule/improve).
 :- use_module(schedule/search).
-:- use_module(schedule/bounds, [root_bound/2]).
+:- use_module(schedule/bounds, [root_bound/2, path_load_bound/2]).
 :- use_module(schedule/propagation).
 :- use_module(schedule/resources).
 
@@ -155,11 +155,11 @@ schedule(Problem, Processors, Schedule, Options) :-
     option(resources(Uses), Options, []),
     problem_graph(Problem, Graph),
     resource_masks(Graph, Uses, Masks),
-    search_context(Graph, Processors, cp_misf, Context),
-    root_bound(Context, Bound),
     (   Masks == none
-    ->  run_algorithm(Algorithm, Context, Bound, Deadline, Length, Lower, Starts)
-    ;   resource_bound(Context, Masks, Bound, ResourceBound),
+    ->  run_algorithm(Algorithm, Graph, Processors, Deadline, Length, Lower, Starts)
+    ;   search_context(Graph, Processors, cp_misf, Context),
+        root_bound(Context, Bound),
+        resource_bound(Context, Masks, Bound, ResourceBound),
         run_with_resources(Algorithm, Context, Masks, ResourceBound, Deadline,
                            Length, Starts),
         Lower = ResourceBound
@@ -184,19 +184,23 @@ time_limit_deadline(Limit, Deadline) :-
               Deadline = inf)
     ).
 
-%   run_algorithm(+Algorithm, +Context, +Bound, +Deadline, -Length,
-%   -Lower, -Starts): a list schedule, or the rounds of search_rounds/8
-%   from the best list schedule, which it skips when that meets the
-%   bound raised by deadline propagation.  The list schedules get a
-%   twentieth of the time; the first round gives the local search a fifth,
-%   shared by three walks (two from the best list schedule, one from a
-%   random activity list), shaving a tenth and the search a twentieth.
+%   run_algorithm(+Algorithm, +Graph, +P, +Deadline, -Length, -Lower,
+%   -Starts): a list schedule with the bound of list_lower_bound/5, or
+%   the rounds of search_rounds/8 from the best list schedule, which it
+%   skips when that meets the root bound raised by deadline propagation.
+%   The list schedules get a twentieth of the time; the first round
+%   gives the local search a fifth, shared by three walks (two from the
+%   best list schedule, one from a random activity list), shaving a
+%   tenth and the search a twentieth.
 
-run_algorithm(list(Priority), Context0, Bound, _, Length, Bound, Starts) :-
+run_algorithm(list(Priority), Graph, P, _, Length, Lower, Starts) :-
     !,
-    with_priority(Context0, Priority, Context),
-    list_schedule(Context, Length, Starts).
-run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
+    chain_context(Graph, P, Priority, Context),
+    list_schedule(Context, Length, Starts),
+    list_lower_bound(Context, Graph, P, Length, Lower).
+run_algorithm(Search, Graph, P, Deadline, Length, Lower, Starts) :-
+    search_context(Graph, P, cp_misf, Context),
+    root_bound(Context, Bound),
     get_time(Now),
     share_of_time(Now, Deadline, 0.05, ListStop),
     best_list_schedule(list_schedule, Context, Bound, ListStop, Incumbent),
@@ -216,6 +220,23 @@ run_algorithm(Search, Context, Bound, Deadline, Length, Lower, Starts) :-
     search_rounds(Search, Context, Bound1, Deadline, Slices, [Walk1, Walk2, Walk3]-Shaving,
                   Incumbent, Lower),
     Incumbent = incumbent(Length, Starts).
+
+%   list_lower_bound(+ChainContext, +Graph, +P, +Length, -Lower): Lower
+%   is the root bound for a list schedule of Length.  The schedule reads
+%   no bound, and the load-aware heads of the root bound cost several
+%   times the schedule, so they are built only when the path and load
+%   bounds on the plain chains of ChainContext (chain_context/4) fall
+%   short of Length.  Those never exceed the root bound, nor the root
+%   bound the length of a schedule, so when they reach Length the root
+%   bound is Length too.
+
+list_lower_bound(ChainContext, Graph, P, Length, Lower) :-
+    path_load_bound(ChainContext, Bound),
+    (   Bound >= Length
+    ->  Lower = Bound
+    ;   search_context(Graph, P, cp_misf, Context),
+        root_bound(Context, Lower)
+    ).
 
 %   search_rounds(+Search, +Context, +Bound0, +Deadline, +Slices,
 %   !States, !Incumbent, -Lower) runs rounds of three parts until the

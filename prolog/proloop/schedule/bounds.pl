@@ -1,5 +1,6 @@
 :- module(proloop_schedule_bounds,
           [ root_bound/2,               % +Context, -Bound
+            path_load_bound/2,          % +Context, -Bound
             state_bound/4,              % +Context, +State, +Cutoff, -Bound
             forced_part/6               % +A, +H, +D, +LS, -S, -C
           ]).
@@ -263,6 +264,21 @@ overloaded([X-Delta|Events], T, P, X0, Forced0, Slope0) :-
 %   tail-load bounds and the Fernandez–Bussell bound.
 
 root_bound(Context, Bound) :-
+    arg(1, Context, P),
+    path_load_tasks(Context, Tasks, Bound0),
+    include(positive_time, Tasks, Working),
+    fernandez_bussell(Working, P, Bound0, Bound).
+
+%!  path_load_bound(+Context, -Bound) is det.
+%
+%   Bound is the part of root_bound/2 before Fernandez–Bussell: the
+%   critical path and the head-load and tail-load bounds, the most that
+%   a sort of the tasks gives.
+
+path_load_bound(Context, Bound) :-
+    path_load_tasks(Context, _, Bound).
+
+path_load_tasks(Context, Tasks, Bound) :-
     Context = ctx(P, N, Times, _, _, After, _, Tails, _, Heads, _),
     findall(t(H, D, Q),
             ( between(1, N, I),
@@ -271,9 +287,7 @@ root_bound(Context, Bound) :-
     critical_path(N, Heads, Tails, CP),
     load_bound(Tasks, P, head, HeadLoad),
     load_bound(Tasks, P, after, TailLoad),
-    Bound0 is max(CP, max(HeadLoad, TailLoad)),
-    include(positive_time, Tasks, Working),
-    fernandez_bussell(Working, P, Bound0, Bound).
+    Bound is max(CP, max(HeadLoad, TailLoad)).
 
 critical_path(N, Heads, Tails, CP) :-
     aggregate_max(N, Heads, Tails, 0, CP).

@@ -38,21 +38,21 @@ load_heads(Graph, P, Heads, Afters) :-
     Graph = graph(N, _, Times, Preds, Succs, _, _, _),
     findall(I, between(1, N, I), Forward),
     reverse(Forward, Backward),
-    directed_heads(Forward, N, P, Times, Preds, Succs, Heads),
-    directed_heads(Backward, N, P, Times, Succs, Preds, Afters).
+    directed_heads(Forward, N, P, Times, Preds, Heads),
+    directed_heads(Backward, N, P, Times, Succs, Afters).
 
-%   directed_heads(+Order, +N, +P, +Times, +Before, +Beyond, -Heads)
-%   computes the heads along Order, a topological order of the arcs
-%   Before (the tasks that must come first) and Beyond (the reverse).
+%   directed_heads(+Order, +N, +P, +Times, +Before, -Heads) computes the
+%   heads along Order, a topological order of the arcs Before (the tasks
+%   that must come first).
 
-directed_heads(Order, N, P, Times, Before, Beyond, Heads) :-
+directed_heads(Order, N, P, Times, Before, Heads) :-
     functor(Heads, heads, N),
     functor(Ancestors, ancestors, N),
-    Env = e(P, Times, Before, Beyond, Heads, Ancestors),
+    Env = e(P, Times, Before, Heads, Ancestors),
     foldl(task_head(Env), Order, [], _).
 
 task_head(Env, J, Done, [J|Done]) :-
-    Env = e(P, Times, Before, _, Heads, Ancestors),
+    Env = e(P, Times, Before, Heads, Ancestors),
     arg(J, Before, Ps),
     foldl(ancestor_bits(Ancestors), Ps, 0, Mask),
     nb_setarg(J, Ancestors, Mask),
@@ -74,41 +74,47 @@ chain_end(Heads, Times, I, B0, B) :-
     B is max(B0, H + D).
 
 %   ancestor_items(+Done, +J, +Mask, +Env, -Items): Items holds i(H, G, D)
-%   for every ancestor of J with time.  Done lists the tasks already
-%   processed, latest first, so an ancestor's successors among J and the
-%   ancestors come before it and their gaps are known: Gaps has the gap
-%   of each of them, and an unbound argument for every other task.
+%   for every ancestor of J with time, in the order of Done, the tasks
+%   already processed, latest first.  The gap of an ancestor is the
+%   largest over the tasks it must come before, among J and the other
+%   ancestors, of their own gap plus time; those come before it in Done,
+%   so each ancestor, once reached, hands its gap plus time on to the
+%   tasks before it.  Gaps holds the gaps handed on so far, an unbound
+%   argument for none.  Only the arcs among the ancestors are walked.
 
 ancestor_items(Done, J, Mask, Env, Items) :-
-    Env = e(_, Times, _, Beyond, Heads, _),
+    Env = e(_, Times, Before, Heads, _),
     functor(Times, _, N),
     functor(Gaps, gaps, N),
-    arg(J, Gaps, 0),
-    foldl(ancestor_item(J, Mask, Times, Beyond, Heads, Gaps), Done, Items, []).
+    arg(J, Before, Ps),
+    hand_on(Ps, 0, Gaps),
+    ancestor_items_(Done, Mask, Times, Before, Heads, Gaps, Items).
 
-ancestor_item(J, Mask, Times, Beyond, Heads, Gaps, I, Items0, Items) :-
+ancestor_items_([], _, _, _, _, _, []).
+ancestor_items_([I|Done], Mask, Times, Before, Heads, Gaps, Items) :-
     (   Mask /\ (1 << I) =:= 0
-    ->  Items0 = Items
-    ;   arg(I, Beyond, Ss),
-        foldl(gap_through(J, Times, Gaps), Ss, -1, G),
-        arg(I, Gaps, G),
+    ->  Items = Items1
+    ;   arg(I, Gaps, G),
         arg(I, Times, D),
+        arg(I, Before, Ps),
+        Through is G + D,
+        hand_on(Ps, Through, Gaps),
         (   D > 0
         ->  arg(I, Heads, H),
-            Items0 = [i(H, G, D)|Items]
-        ;   Items0 = Items
+            Items = [i(H, G, D)|Items1]
+        ;   Items = Items1
         )
-    ).
+    ),
+    ancestor_items_(Done, Mask, Times, Before, Heads, Gaps, Items1).
 
-gap_through(J, Times, Gaps, S, G0, G) :-
-    arg(S, Gaps, GS),
-    (   var(GS)
-    ->  G = G0
-    ;   S == J
-    ->  G is max(G0, GS)
-    ;   arg(S, Times, D),
-        G is max(G0, D + GS)
-    ).
+hand_on([], _, _).
+hand_on([I|Is], Gap, Gaps) :-
+    arg(I, Gaps, G0),
+    (   ( var(G0) ; Gap > G0 )
+    ->  nb_setarg(I, Gaps, Gap)
+    ;   true
+    ),
+    hand_on(Is, Gap, Gaps).
 
 %   items_bound(+Items, +P, +Bound0, -Bound): the subsets by least head
 %   and by least gap.
@@ -120,28 +126,43 @@ items_bound(Items, P, Bound0, Bound) :-
     subsets_bound(ByGap, P, Bound1, Bound).
 
 %   subsets_bound(+Items, +P, +Bound0, -Bound) bounds every prefix of
-%   Items; Top holds the P+1 longest times so far, shortest first.
+%   Items.  Along the prefix, Top holds the P+1 longest times so far,
+%   shortest first, and Longest the longest.
 
 subsets_bound([], _, Bound, Bound).
 subsets_bound([i(H, G, D)|Items], P, Bound0, Bound) :-
     Bound1 is max(Bound0, H + D + G),
-    foldl(add_item(P), Items, s(1, D, [D], H, G, Bound1), s(_, _, _, _, _, Bound)).
+    prefix_bounds(Items, P, p(1, D, [D], D, H, G), Bound1, Bound).
 
-add_item(P, i(H, G, D), s(Count0, Work0, Top0, MinH0, MinG0, B0),
-         s(Count, Work, Top, MinH, MinG, B)) :-
+prefix_bounds([], _, _, Bound, Bound).
+prefix_bounds([i(H, G, D)|Items], P, p(Count0, Work0, Top0, Longest0, MinH0, MinG0),
+              Bound0, Bound) :-
     Count is Count0 + 1,
     Work is Work0 + D,
     keep_longest(Top0, D, Count, P, Top),
+    Longest is max(Longest0, D),
     MinH is min(MinH0, H),
     MinG is min(MinG0, G),
-    processing_bound(Count, Work, Top, P, M),
-    B is max(B0, MinH + M + MinG).
+    M0 is max((Work + P - 1) // P, Longest),
+    (   Count > P
+    ->  Top = [A, B|_],
+        M is max(M0, A + B)
+    ;   M = M0
+    ),
+    Bound1 is max(Bound0, MinH + M + MinG),
+    prefix_bounds(Items, P, p(Count, Work, Top, Longest, MinH, MinG), Bound1, Bound).
+
+%   Once Top is full, a time no longer than its shortest leaves it as it
+%   is.
 
 keep_longest(Top0, D, Count, P, Top) :-
-    insert_ascending(Top0, D, Top1),
-    (   Count > P + 1
-    ->  Top1 = [_|Top]
-    ;   Top = Top1
+    (   Count =< P + 1
+    ->  insert_ascending(Top0, D, Top)
+    ;   Top0 = [Shortest|Rest],
+        (   D =< Shortest
+        ->  Top = Top0
+        ;   insert_ascending(Rest, D, Top)
+        )
     ).
 
 insert_ascending([], D, [D]).
@@ -150,13 +171,4 @@ insert_ascending([X|Xs], D, Ys) :-
     ->  Ys = [D, X|Xs]
     ;   Ys = [X|Ys1],
         insert_ascending(Xs, D, Ys1)
-    ).
-
-processing_bound(Count, Work, Top, P, M) :-
-    last(Top, Longest),
-    M0 is max((Work + P - 1) // P, Longest),
-    (   Count > P
-    ->  Top = [A, B|_],
-        M is max(M0, A + B)
-    ;   M = M0
     ).

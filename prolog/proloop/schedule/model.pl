@@ -1,5 +1,6 @@
 :- module(proloop_schedule_model,
           [ search_context/4,           % +Graph, +P, +Priority, -Context
+            chain_context/4,            % +Graph, +P, +Priority, -Context
             with_priority/3,            % +Context0, +Priority, -Context
             with_order/3,               % +Context0, +Order, -Context
             initial_state/2,            % +Context, -State
@@ -27,8 +28,9 @@ here once:
 P processors, N tasks, and arrays over task numbers: Times, Succs, the
 bit set of predecessors PredMasks, Heads and After (lower bounds on the
 start of the task and on the time from its end to the end of the
-schedule, the chains before and after it strengthened by the load of
-library(proloop/schedule/heads)), Ranks (see with_priority/3) and Tails
+schedule: the chains before and after it, strengthened by the load of
+library(proloop/schedule/heads) in the contexts of search_context/4),
+Ranks (see with_priority/3) and Tails
 (After plus the task's own time); AfterOrder is the list of
 q(After, Task, Time, Bit) by decreasing After that the tail-load bound
 scans, and Graph the graph(...) term of problem_graph/2, whose plain
@@ -39,11 +41,31 @@ heads and tails the priorities rank by.
 %
 %   Context is the search context of the graph(...) term of
 %   problem_graph/2 on P processors, its tasks ranked by Priority (see
-%   with_priority/3).
+%   with_priority/3), with the heads and chains after the tasks
+%   strengthened by the load (load_heads/4).
 
 search_context(Graph, P, Priority, Context) :-
-    Graph = graph(N, _Names, Times, Preds, Succs, _Heads, _Tails, _Index),
     load_heads(Graph, P, Heads, After),
+    context(Graph, P, Priority, Heads, After, Context).
+
+%!  chain_context(+Graph, +P, +Priority, -Context) is det.
+%
+%   Context is the search context of search_context/4 with the plain
+%   heads and chains after the tasks of Graph, the longest paths.  Its
+%   bounds are weaker, but it costs a fraction of the load-aware one,
+%   and a list schedule, which reads neither, is the same in both.
+
+chain_context(Graph, P, Priority, Context) :-
+    Graph = graph(N, _, Times, _, _, Heads, Tails, _),
+    functor(After, after, N),
+    forall(between(1, N, I),
+           ( arg(I, Tails, T), arg(I, Times, D),
+             Q is T - D,
+             nb_setarg(I, After, Q) )),
+    context(Graph, P, Priority, Heads, After, Context).
+
+context(Graph, P, Priority, Heads, After, Context) :-
+    Graph = graph(N, _Names, Times, Preds, Succs, _, _, _),
     functor(PredMasks, masks, N),
     functor(Tails, tails, N),
     forall(between(1, N, I),
