@@ -14,7 +14,9 @@
     3. An all-to-all exchange on 16 nodes as ring, torus and hypercube:
        makespan and link load.
     4. What the emulator costs: simulated messages per second, from Rust
-       and from Prolog, and a SEQ send with and without a network open.
+       and from Prolog, and a SEQ send with and without a network open,
+       after it is closed and after a hundred more were opened and
+       closed, in turns with a message no network ever carried.
 
     Prints tables and writes out/bench/network.txt, out/bench/network.svg
     (time against size, model over the points) and
@@ -42,6 +44,8 @@ class(bn_node, object, []).
 
 method(take(_)).
 method(echo(X, X)).
+method(mirror(X, X)).
+method(reflect(X, X)).
 
 main :-
     bn_node :: create(bn_near, none),
@@ -218,23 +222,72 @@ rust_rates(Rates) :-
               number_string(Rate, Figure) ),
             Rates).
 
-send_costs([plain(Plain), same_node(Same), across(Across), after_close(After)]) :-
-    Count = 100000,
-    seq_loop_time(Count, Plain),
-    with_t800(pipeline(2), store_and_forward, Net,
-              ( seq_loop_time(Count, Same),
-                network_place(Net, bn_near, 1),
-                seq_loop_time(Count, Across),
-                network_place(Net, bn_near, 0) )),
-    seq_loop_time(Count, After).
+%   send_costs(-Costs): the ns of a compiled SEQ send of echo/2 before
+%   any network is opened, with one open (to an object on the same node
+%   and on the next), after it is closed, and after a hundred more were
+%   opened, sent through and closed.  The sends after a close are timed
+%   in turns with those of a message sent for the first time then, which
+%   no network carried (mirror/2, then reflect/2), so that a slow moment
+%   of the machine cannot fall on one side alone.
 
-seq_loop_time(Count, NanosPerSend) :-
-    best_time(seq_loop(Count), 5, Seconds),
+send_costs([plain(Plain), same_node(Same), across(Across),
+            after_close(After, Fresh), after_networks(Networks, Later, FreshLater)]) :-
+    Count = 100000,
+    seq_loop_time(echo, Count, Plain),
+    with_t800(pipeline(2), store_and_forward, Net,
+              ( seq_loop_time(echo, Count, Same),
+                network_place(Net, bn_near, 1),
+                seq_loop_time(echo, Count, Across),
+                network_place(Net, bn_near, 0) )),
+    in_turns(Count, mirror, After, Fresh),
+    Networks = 100,
+    forall(between(1, Networks, _),
+           with_t800(pipeline(2), store_and_forward, _, bn_near :: echo(x, _))),
+    in_turns(Count, reflect, Later, FreshLater).
+
+seq_loop_time(Message, Count, NanosPerSend) :-
+    best_time(seq_loop(Message, Count), 5, Seconds),
     NanosPerSend is Seconds/Count*1.0e9.
 
-seq_loop(Count) :-
+%   in_turns(+Count, +Fresh, -Echo, -FreshNanos): the best of eighteen
+%   loops of echo/2 and of the message Fresh, taking turns in the order
+%   echo, Fresh, Fresh, echo.  A loop of calls of a dynamic predicate,
+%   such as these sends, runs 1.6 to 2.2 times as long after some of the
+%   garbage collections that best_time/3 makes before each run, often
+%   every other one: in that order each message runs after both.
+in_turns(Count, Fresh, Echo, FreshNanos) :-
+    numlist(1, 9, Rounds),
+    maplist(turn(Count, Fresh), Rounds, Pairs),
+    pairs_keys_values(Pairs, Echoes, Freshes),
+    min_list(Echoes, EchoSeconds),
+    min_list(Freshes, FreshSeconds),
+    Echo is EchoSeconds/Count*1.0e9,
+    FreshNanos is FreshSeconds/Count*1.0e9.
+
+turn(Count, Fresh, _, Echo-FreshSeconds) :-
+    best_time(seq_loop(echo, Count), 1, Echo1),
+    best_time(seq_loop(Fresh, Count), 1, Fresh1),
+    best_time(seq_loop(Fresh, Count), 1, Fresh2),
+    best_time(seq_loop(echo, Count), 1, Echo2),
+    Echo is min(Echo1, Echo2),
+    FreshSeconds is min(Fresh1, Fresh2).
+
+%   seq_loop(+Message, +Count): Count sends of Message, each compiled.
+seq_loop(echo, Count) :-
     (   between(1, Count, _),
         bn_near :: echo(x, _),
+        fail
+    ;   true
+    ).
+seq_loop(mirror, Count) :-
+    (   between(1, Count, _),
+        bn_near :: mirror(x, _),
+        fail
+    ;   true
+    ).
+seq_loop(reflect, Count) :-
+    (   between(1, Count, _),
+        bn_near :: reflect(x, _),
         fail
     ;   true
     ).
@@ -273,14 +326,20 @@ report(StoreRows, PacketRows, fit(_, TS, TB), QueuePoints, fit(_, QS, QB),
     forall(member(rate(T, R), RustRates),
            format("  from Rust, ~w~t~36|~t~D~50| messages/s~n", [T, integer(R)])),
     format("  from Prolog, network_send/6~t~36|~t~D~50| messages/s~n", [integer(PrologRate)]),
-    SendCosts = [plain(Plain), same_node(Same), across(Across), after_close(After)],
+    SendCosts = [plain(Plain), same_node(Same), across(Across),
+                 after_close(After, Fresh), after_networks(Networks, Later, FreshLater)],
     format("~n  SEQ send, compiled (ns per send)~n"),
-    format("    no network open~t~36|~t~0f~44|~n", [Plain]),
-    format("    network open, same node~t~36|~t~0f~44|~n", [Same]),
-    format("    network open, to the next node~t~36|~t~0f~44|~n", [Across]),
-    format("    network closed again~t~36|~t~0f~44|~n", [After]),
-    Ratio is After/Plain,
-    format("    closed again / never opened~t~36|~t~2f~44|~n", [Ratio]).
+    format("    no network opened yet~t~46|~t~0f~54|~n", [Plain]),
+    format("    network open, same node~t~46|~t~0f~54|~n", [Same]),
+    format("    network open, to the next node~t~46|~t~0f~54|~n", [Across]),
+    format("    network closed again~t~46|~t~0f~54|~n", [After]),
+    format("    in turns, a message no network carried~t~46|~t~0f~54|~n", [Fresh]),
+    Ratio is After/Fresh,
+    format("    closed again / never opened~t~46|~t~2f~54|~n", [Ratio]),
+    format("    ~d more networks opened and closed~t~46|~t~0f~54|~n", [Networks, Later]),
+    format("    in turns, a message no network carried~t~46|~t~0f~54|~n", [FreshLater]),
+    LaterRatio is Later/FreshLater,
+    format("    ~d networks later / never opened~t~46|~t~2f~54|~n", [Networks, LaterRatio]).
 
 network_defaults_line :-
     with_t800(pipeline(2), store_and_forward, Net,

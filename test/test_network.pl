@@ -237,6 +237,40 @@ test(same_node_costs_nothing, [true(Messages-Time == []-0.0)]) :-
 
 :- end_tests(network_timing).
 
+%   Receivers of messages no other test sends, so that the dispatch
+%   predicates of those messages hold their clauses alone.
+class(tn_cycler, object, []).
+
+method(tn_echo(X, X)).
+method(tn_twice(X, Y)) :-
+    Y is 2*X.
+
+cycler_sends(Receivers) :-
+    forall(member(Receiver, Receivers),
+           ( Receiver :: tn_echo(a, _),
+             Receiver :: tn_twice(1, _) )).
+
+%   dispatch_footprint(+Receivers, -Footprint): the clauses, counts and
+%   sizes of the dispatch predicates of the cyclers' messages, and the
+%   bindings of Receivers; a size counts the erased clauses not yet
+%   reclaimed.
+dispatch_footprint(Receivers, footprint(Predicates, Bindings)) :-
+    findall(Name/Arity-Clauses-Count-Rules-Size,
+            ( member(Name/Arity, [tn_echo/2, tn_twice/2]),
+              proloop_dispatch:message_table(Name, Arity, Predicate),
+              DispatchArity is Arity + 2,
+              functor(Head, Predicate, DispatchArity),
+              findall(Head-Body, clause(proloop_dispatch:Head, Body), Clauses),
+              predicate_property(proloop_dispatch:Head, number_of_clauses(Count)),
+              predicate_property(proloop_dispatch:Head, number_of_rules(Rules)),
+              predicate_property(proloop_dispatch:Head, size(Size)) ),
+            Predicates),
+    findall(Receiver-Signature,
+            ( member(Receiver, Receivers),
+              proloop_dispatch:binding(Receiver, Signature, _) ),
+            Bindings0),
+    msort(Bindings0, Bindings).
+
 :- begin_tests(network_operators).
 
 test(seq_goes_on_at_the_reply) :-
@@ -355,6 +389,23 @@ test(closing_restores_direct_calls) :-
                    clause(proloop_dispatch:'echo/2'(tn_direct, _, _, _), Body) ),
                  tn_direct :: destroy),
     assertion(Body \= (proloop_network:_ *-> _ ; _)).
+test(networks_opened_and_closed_leave_no_dispatch_clauses) :-
+    Receivers = [tn_cycler_a, tn_cycler_b],
+    setup_call_cleanup(
+        forall(member(Name, Receivers), tn_cycler :: create(Name, none)),
+        ( cycler_sends(Receivers),
+          garbage_collect_clauses,
+          dispatch_footprint(Receivers, Before),
+          forall(between(1, 25, _),
+                 ( with_network(pipeline(2), [], Net,
+                                ( network_place(Net, tn_cycler_b, 1),
+                                  cycler_sends(Receivers) )),
+                   cycler_sends(Receivers) )),
+          dispatch_footprint(Receivers, After) ),
+        forall(member(Name, Receivers), Name :: destroy)),
+    Before = footprint(Predicates, _),
+    assertion(length(Predicates, 2)),
+    assertion(After =@= Before).
 
 :- end_tests(network_operators).
 
