@@ -8,10 +8,10 @@
     too, so the table also gives the cost net of the loop.  The sends are
     compiled as in any PROLoop program: the benchmark generates a program
     module with the classes and the loops and loads it like a file.  The
-    targets are ratios of figures of one run; replacing a dynamic fact is
-    measured with them, as the least a write to an instance variable
-    costs.  Prints tables and writes out/bench/messages.txt and
-    out/bench/messages.svg.
+    targets are ratios of figures of one run.  Replacing a dynamic fact is
+    measured with them: it is what a write would cost if instance
+    variables were clauses, as they are not, for that reason.  Prints
+    tables and writes out/bench/messages.txt and out/bench/messages.svg.
 */
 
 :- use_module(library(proloop)).
@@ -173,14 +173,14 @@ report(Basics, DepthResults, WidthResults) :-
     GrossRatio is Seq / Plain,
     NetRatio is (Seq - Loop) / max(Plain - Loop, 1.0e-9),
     SetRatio is Set / Get,
-    WriteFloor is (Get + Replace - Loop) / Get,
+    ClauseWrite is (Get + Replace - Loop) / Get,
     CreateRatio is Create / Get,
     nl,
     target('SEQ send / plain call', GrossRatio, 1.5),
     format("    (~2fx net of the loop)~n", [NetRatio]),
     target('set_val/2 / get_val/2 message', SetRatio, 3),
-    format("    (a write replaces a fact, ~1f ns net here: no write costs less than ~2fx a read)~n",
-           [Replace - Loop, WriteFloor]),
+    format("    (replacing a fact costs ~1f ns net here: a write that did would be ~2fx a read)~n",
+           [Replace - Loop, ClauseWrite]),
     target('create + destroy / get_val/2 message', CreateRatio, 40),
     variation_table('class depth (method defined at the root)', 'depth', DepthResults),
     variation_table('class width (sibling classes, one instance each)', 'width', WidthResults).

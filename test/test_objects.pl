@@ -256,7 +256,107 @@ test(failed_set_val_keeps_old_value,
     catch(to_cyclic :: set_val(pos_nr1, X), error(_, _), true),
     to_cyclic :: get_val(pos_nr1, Q).
 
+test(cyclic_value_refused,
+     [ setup(cr_arm :: create(to_cyclic_error, none)),
+       cleanup(to_cyclic_error :: destroy),
+       error(representation_error(cyclic_term), _)
+     ]) :-
+    X = f(X),
+    to_cyclic_error :: set_val(pos_nr1, X).
+test(values_of_every_kind,
+     [ setup(cr_arm :: create(to_kinds, none)),
+       cleanup(to_kinds :: destroy),
+       true(Same-Unbound == true-true)
+     ]) :-
+    numlist(1, 5000, Long),
+    Big is 2^100,
+    Values = [atom, -7, Big, 2.5, "text", [], g(A, A, _), Long, 'a b'(1)],
+    maplist([V, R]>>( to_kinds :: set_val(speed, V), to_kinds :: get_val(speed, R) ), Values, Read),
+    ( Read =@= Values -> Same = true ; Same = false ),
+    A = bound_after_the_write,
+    memberchk(g(B, _, _), Read),
+    ( var(B) -> Unbound = true ; Unbound = false ).
+test(destroyed_instance_keeps_no_value,
+     [ cleanup(catch(to_again :: destroy, _, true)),
+       true(P == 10)
+     ]) :-
+    cr_arm :: create(to_again, none),
+    to_again :: set_val(pos_nr1, 99),
+    to_again :: destroy,
+    cr_arm :: create(to_again, none),
+    to_again :: get_val(pos_nr1, P).
+test(inst_in_declaration_order, [true(Vars == [pos_nr1, gripstat, speed, pos_nr2])]) :-
+    findall(V, inst(cr_robot_1, V, _), Vars).
+test(inst_enumerates_instances, [true(P == 10)]) :-
+    once(( inst(I, pos_nr1, P), I == cr_robot_1 )).
+
 :- end_tests(instance_variables).
+
+:- begin_tests(instance_variable_store).
+
+:- use_module(library(proloop/native), [ ivar_store_native/2, ivar_get_native/3, ivar_set_native/3,
+                                          ivar_values_native/2, ivar_close_native/1
+                                        ]).
+
+test(store_round_trip, [cleanup(ivar_close_native(ts_plain)), true(V-Pairs == 2-[a = 2, b = x])]) :-
+    ivar_store_native(ts_plain, [a = 1, b = x]),
+    ivar_set_native(ts_plain, a, 2),
+    ivar_get_native(ts_plain, a, V),
+    ivar_values_native(ts_plain, Pairs).
+test(unknown_name_fails, [cleanup(ivar_close_native(ts_plain)), fail]) :-
+    ivar_store_native(ts_plain, [a = 1]),
+    ivar_get_native(ts_plain, b, _).
+test(unknown_name_not_written, [cleanup(ivar_close_native(ts_plain)), fail]) :-
+    ivar_store_native(ts_plain, [a = 1]),
+    ivar_set_native(ts_plain, b, 2).
+test(closed_store_is_gone) :-
+    ivar_store_native(ts_plain, [a = 1]),
+    ivar_close_native(ts_plain),
+    \+ ivar_get_native(ts_plain, a, _),
+    \+ ivar_set_native(ts_plain, a, 2),
+    \+ ivar_values_native(ts_plain, _),
+    ivar_close_native(ts_plain).
+test(new_store_of_the_same_name_starts_afresh, [cleanup(ivar_close_native(ts_plain)), true(V == new)]) :-
+    ivar_store_native(ts_plain, [a = old]),
+    ivar_set_native(ts_plain, a, written),
+    ivar_close_native(ts_plain),
+    ivar_store_native(ts_plain, [a = new]),
+    ivar_get_native(ts_plain, a, V).
+test(second_store_refused,
+     [ cleanup(ivar_close_native(ts_plain)),
+       error(permission_error(create, object, ts_plain), _)
+     ]) :-
+    ivar_store_native(ts_plain, [a = 1]),
+    ivar_store_native(ts_plain, [a = 2]).
+test(refused_store_leaves_the_first, [cleanup(ivar_close_native(ts_plain)), true(V == 1)]) :-
+    ivar_store_native(ts_plain, [a = 1]),
+    catch(ivar_store_native(ts_plain, [a = 2]), error(permission_error(_, _, _), _), true),
+    ivar_get_native(ts_plain, a, V).
+test(stores_of_many_instances, [true(Bad == [])]) :-
+    numlist(1, 3000, Ns),
+    maplist([N]>>( atom_concat(ts_many_, N, I), ivar_store_native(I, [n = N]) ), Ns),
+    findall(N, ( member(N, Ns), atom_concat(ts_many_, N, I), \+ ivar_get_native(I, n, N) ), Bad),
+    forall(member(N, Ns), ( atom_concat(ts_many_, N, I), ivar_close_native(I) )).
+test(no_store_for_a_non_atom, [fail]) :-
+    ivar_get_native(f(x), a, _).
+test(bad_instance, [error(type_error(object_name, f(x)), _)]) :-
+    ivar_store_native(f(x), []).
+test(unbound_instance, [error(instantiation_error, _)]) :-
+    ivar_close_native(_).
+test(bad_declaration, [error(domain_error(instance_variable_declaration, 1 = a), _)]) :-
+    ivar_store_native(ts_plain, [a = 1, 1 = a]).
+test(declarations_not_a_list, [error(type_error(list, [a = 1|b]), _)]) :-
+    ivar_store_native(ts_plain, [a = 1|b]).
+test(partial_declarations, [error(instantiation_error, _)]) :-
+    ivar_store_native(ts_plain, [a = 1|_]).
+test(cyclic_default, [error(representation_error(cyclic_term), _)]) :-
+    X = f(X),
+    ivar_store_native(ts_plain, [a = X]).
+test(refused_declarations_make_no_store, [fail]) :-
+    catch(ivar_store_native(ts_plain, [a = 1, 1 = a]), error(_, _), true),
+    ivar_get_native(ts_plain, a, _).
+
+:- end_tests(instance_variable_store).
 
 :- begin_tests(modules).
 
@@ -490,5 +590,29 @@ test(concurrent_same_name_one_winner,
     findall(O, ( member(_, Ids), thread_get_message(Queue, O) ), Outcomes0),
     message_queue_destroy(Queue),
     msort(Outcomes0, Outcomes).
+
+compound_writer(Instance, Count) :-
+    forall(between(1, Count, V), Instance :: set_val(speed, f(V, [V, V], "v"))).
+
+torn_values(Instance, Count, Torn) :-
+    findall(T,
+            ( between(1, Count, _),
+              Instance :: get_val(speed, T),
+              \+ ( T = f(V, [V1, V2], "v"), V == V1, V == V2 ),
+              T \== 1
+            ),
+            Torn).
+
+test(concurrent_compound_values_are_whole,
+     [ setup(( cr_arm :: create(tot_compound, none),
+               tot_compound :: set_val(speed, 1) )),
+       cleanup(tot_compound :: destroy),
+       true(Torn == [])
+     ]) :-
+    thread_create(compound_writer(tot_compound, 3000), W1, []),
+    thread_create(compound_writer(tot_compound, 3000), W2, []),
+    torn_values(tot_compound, 5000, Torn),
+    thread_join(W1, true),
+    thread_join(W2, true).
 
 :- end_tests(object_threads).

@@ -231,9 +231,9 @@ method_body(Control, Self, Father, Module, Expanded) :-
     control(Control, Expanded, Pairs),
     !,
     maplist(method_body_pair(Self, Father, Module), Pairs).
-method_body(get_val(Var, Value), Self, _, _, proloop_objects:get_val(Self, Var, Value)) :-
+method_body(get_val(Var, Value), Self, _, _, proloop_objects:'object::get_val'(Var, Value, Self)) :-
     !.
-method_body(set_val(Var, Value), Self, _, _, proloop_objects:set_val(Self, Var, Value)) :-
+method_body(set_val(Var, Value), Self, _, _, proloop_objects:'object::set_val'(Var, Value, Self)) :-
     !.
 method_body(exclusive(Goal), Self, Father, Module,
             proloop_messages:exclusive(Self, Module:Expanded)) :-

@@ -55,7 +55,12 @@
             net_stop_native/1,           % +Node
             net_next_incoming_native/2,  % +Timeout, -Incoming
             net_wait_stalled_native/1,   % +Timeout
-            net_reply_native/2           % +Id, +Text
+            net_reply_native/2,          % +Id, +Text
+            ivar_store_native/2,         % +Instance, +Declarations
+            ivar_get_native/3,           % +Instance, +Name, -Value
+            ivar_set_native/3,           % +Instance, +Name, +Value
+            ivar_values_native/2,        % +Instance, -Pairs
+            ivar_close_native/1          % +Instance
           ]).
 
 /** <module> The native part of PROLoop
@@ -323,6 +328,33 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %
 %   Answers request Id with the string Text, from any thread; a request
 %   whose caller gave up is ignored.
+
+%!  ivar_store_native(+Instance, +Declarations) is det.
+%
+%   Makes the store of instance variables of Instance, holding `Name =
+%   Default` for each element of Declarations, in order; wrapped by
+%   library(proloop/objects).  An Instance that has a store already is a
+%   permission_error(create, object, Instance).
+
+%!  ivar_get_native(+Instance, +Name, -Value) is semidet.
+%
+%   Value is a copy of variable Name of Instance; fails when Instance has
+%   no store or its store no variable Name.
+
+%!  ivar_set_native(+Instance, +Name, +Value) is semidet.
+%
+%   Makes a copy of Value the value of Name; fails when Instance has no
+%   store or its store no variable Name.  A cyclic Value is a
+%   representation_error(cyclic_term) and changes nothing.
+
+%!  ivar_values_native(+Instance, -Pairs) is semidet.
+%
+%   Pairs is `Name = Value` for every variable of Instance, in the order
+%   of declaration; fails when Instance has no store.
+
+%!  ivar_close_native(+Instance) is det.
+%
+%   Removes the store of Instance and frees its values, if it has one.
 
 :- multifile user:file_search_path/2.
 :- dynamic user:file_search_path/2.

@@ -23,6 +23,9 @@
 :- use_module(dispatch).
 :- use_module(mailbox, [close_mailboxes/1]).
 :- use_module(locks, [destroy_object_lock/1]).
+:- use_module(native, [ ivar_store_native/2, ivar_get_native/3, ivar_set_native/3,
+                        ivar_values_native/2, ivar_close_native/1
+                      ]).
 
 /** <module> PROLoop classes, methods and instances
 
@@ -58,15 +61,14 @@ The root class `object` gives every instance get_val/2, set_val/2,
 class/1, destroy/0 and create(Name, Port), which creates an instance of
 the receiver's class; every class understands create(Name, Port) too.
 
-Instance variables are dynamic facts indexed on instance and variable.
-Writes are serialised by a mutex and add the new value before they
-remove the old one, so a write that fails changes nothing.  Reads take
-the mutex only when they find no value, which can happen when they meet
-a write halfway, so a reader always sees the old or the new value.  The
-port of an instance on a port is kept with its variables, under a key
-that is not an atom and so names no variable; an instance on no port
-keeps none.  Creating and destroying an instance is atomic with
-respect to the name server.
+The variables of an instance live in a native store found by the
+instance's name (see ivar_store_native/2 in library(proloop/native)),
+which every thread sees: a write swaps one value under a lock, a read
+copies the value out, so a reader sees the old value or the new one and
+a write that fails (a cyclic term) changes nothing.  Destroying the
+instance removes the store: no value outlives its object.  An instance
+on a port keeps the port in a fact of its own.  Creating and destroying
+an instance is atomic with respect to the name server.
 */
 
 :- meta_predicate class_change(0).
@@ -75,7 +77,7 @@ respect to the name server.
     class_def/6,            % Class, Father, OwnVars, Module, File, Line
     class_vars/2,           % Class, Vars: inherited and own, resolved
     method_def/4,           % Class, Name, Arity, Module:Implementation
-    ivar/3.                 % Instance, Var | proloop(port), Value
+    instance_on_port/2.     % Instance, Port (1..4)
 
 %!  a_kind_of(?Instance, ?Class) is nondet.
 %
@@ -108,16 +110,12 @@ class_or_ancestor(Class, Ancestor) :-
 %   inherited ones first.
 
 inst(Instance, Var, Value) :-
-    atom(Instance),
-    !,
-    a_kind_of(Instance, Class),
-    class_vars(Class, Vars),
-    member(Var = _, Vars),
-    once(ivar(Instance, Var, Value0)),
-    Value = Value0.
-inst(Instance, Var, Value) :-
-    ivar(Instance, Var, Value),
-    atom(Var).
+    (   atom(Instance)
+    ->  true
+    ;   a_kind_of(Instance, _)
+    ),
+    ivar_values_native(Instance, Pairs),
+    member(Var = Value, Pairs).
 
 %!  instance_port(?Instance, ?Port) is nondet.
 %
@@ -128,7 +126,7 @@ instance_port(Instance, Port) :-
     atom(Instance),
     !,
     a_kind_of(Instance, _),
-    (   ivar(Instance, proloop(port), Port0)
+    (   instance_on_port(Instance, Port0)
     ->  Port = Port0
     ;   Port = none
     ).
@@ -141,64 +139,20 @@ instance_port(Instance, Port) :-
                  *       INSTANCE VARIABLES     *
                  *******************************/
 
-%   get_val(+Self, +Var, ?Value) and set_val(+Self, +Var, +Value) are
-%   what get_val/2 and set_val/2 in a method body compile to.
+%   The root class's methods get_val/2 and set_val/2 are also what
+%   get_val/2 and set_val/2 in a method body compile to.  Each is one small
+%   clause, so the dispatch clause of a receiver holds its body: a message
+%   makes one call of the native store.
 
-get_val(Self, Var, Value) :-
-    (   atom(Var),
-        ivar(Self, Var, Value0)
-    ->  Value = Value0
-    ;   with_mutex(proloop_ivars, locked_get_val(Self, Var, Value))
-    ).
-
-% A read without the lock can miss the clause a concurrent write puts in
-% place of the old one (the clause indexes of SWI-Prolog 9.0.4 can), so a
-% reader that finds no value looks again under the writers' lock.
-locked_get_val(Self, Var, Value) :-
-    (   atom(Var),
-        ivar(Self, Var, Value0)
+'object::get_val'(Var, Value, Self) :-
+    (   ivar_get_native(Self, Var, Value0)
     ->  Value = Value0
     ;   no_instance_variable(Self, Var, get_val(Var, Value))
     ).
-
-set_val(Self, Var, Value) :-
-    with_mutex(proloop_ivars, locked_set_val(Self, Var, Value)).
-
-locked_set_val(Self, Var, Value) :-
-    (   atom(Var),
-        ivar(Self, Var, Old)
-    ->  replace_value(Self, Var, Old, Value)
-    ;   no_instance_variable(Self, Var, set_val(Var, Value))
-    ).
-
-% The new value goes in front of the old one before the old one goes: a
-% value that cannot be stored (a cyclic term) leaves the variable as it
-% was, a reader, which takes the first clause, finds the old value or the
-% new one, and the clauses that writes leave to the clause garbage
-% collector stay behind the live one, where readers do not pass them.
-% The old clause is found by its value, unless the new value unifies
-% with it.  An old value that has gone meanwhile went with its instance,
-% destroyed without this lock: the new value goes too.
-replace_value(Self, Var, Old, Value) :-
-    (   \+ Value = Old
-    ->  asserta(ivar(Self, Var, Value)),
-        (   retract(ivar(Self, Var, Old))
-        ->  true
-        ;   forget_value(Self, Var, Value)
-        )
-    ;   clause(ivar(Self, Var, _), true, Ref)
-    ->  asserta(ivar(Self, Var, Value)),
-        (   erase(Ref)
-        ->  true
-        ;   forget_value(Self, Var, Value)
-        )
-    ;   true
-    ).
-
-forget_value(Self, Var, Value) :-
-    (   retract(ivar(Self, Var, Value))
+'object::set_val'(Var, Value, Self) :-
+    (   ivar_set_native(Self, Var, Value)
     ->  true
-    ;   true
+    ;   no_instance_variable(Self, Var, set_val(Var, Value))
     ).
 
 no_instance_variable(Self, Var, Message) :-
@@ -236,37 +190,25 @@ set_up_instance(Class, Name, Port) :-
     ->  true
     ;   existence_error(class, Class)
     ),
-    assert_variables(Vars, Name),
     (   Port == none
     ->  true
-    ;   assertz(ivar(Name, proloop(port), Port))
-    ).
-
-assert_variables([], _).
-assert_variables([Var = Default|Vars], Name) :-
-    assertz(ivar(Name, Var, Default)),
-    assert_variables(Vars, Name).
+    ;   assertz(instance_on_port(Name, Port))
+    ),
+    ivar_store_native(Name, Vars).
 
 destroy_instance(Name) :-
     unregister_name(Name, tear_down_instance(Name)).
 
 tear_down_instance(Name) :-
     release_receiver(Name),
-    retract_variables(Name).
+    forget_variables(Name).
 
-% Each retract looks at the variables as they are then, so a value that a
-% write puts in meanwhile goes too, unless the write finds its old value
-% gone and takes the new one back itself (replace_value/4): no write
-% leaves a value behind for a later object of the same name.  Cheaper
-% than retractall/1 in SWI-Prolog 9.0.4 for the few clauses of one
-% instance.
-retract_variables(Name) :-
-    (   ivar(Name, _, _)
-    ->  (   retract(ivar(Name, _, _))
-        ->  true
-        ;   true
-        ),
-        retract_variables(Name)
+% A write either reaches the store before it goes or finds no store: no
+% write leaves a value behind for a later object of the same name.
+forget_variables(Name) :-
+    ivar_close_native(Name),
+    (   instance_on_port(Name, _)
+    ->  retract(instance_on_port(Name, _))
     ;   true
     ).
 
@@ -296,10 +238,6 @@ release_receiver(Name) :-
                  *          ROOT CLASS          *
                  *******************************/
 
-'object::get_val'(Var, Value, Self) :-
-    get_val(Self, Var, Value).
-'object::set_val'(Var, Value, Self) :-
-    set_val(Self, Var, Value).
 'object::class'(Class, Self) :-
     a_kind_of(Self, Class).
 'object::destroy'(Self) :-

@@ -8,10 +8,12 @@
 
 mod cell;
 mod cell_terms;
+mod ivars;
 mod kinematics;
 mod net;
 mod network;
 mod rvm1;
+mod shards;
 mod terms;
 
 /// Entry point called by SWI-Prolog when the library is loaded.
@@ -22,4 +24,5 @@ pub extern "C" fn install() {
     cell::register();
     network::register();
     net::register();
+    ivars::register();
 }
