@@ -7,8 +7,11 @@
         round trip of a bare message queue to a persistent thread: the
         floor any operator that crosses threads pays on this machine;
         with it the same round trip carrying a record of the message
-        that the sender asserts and the thread retracts, the least a
-        mailbox costs whose lists their sender can take back;
+        that the sender asserts and the thread retracts, and the round
+        trip of what every PAR_II list needs whatever its bookkeeping:
+        the send's checks, a claim in a mailbox table (so that the
+        sender can take a list back), the method run by the thread and
+        its result carried back;
       - PAR_II fan-out to N objects and gather with sync/0;
       - entering and leaving a critical section, uncontended and with
         2 and 4 threads competing;
@@ -19,7 +22,14 @@
 :- use_module(library(proloop)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
+:- use_module(library(aggregate)).
 :- use_module(lib/bench_report).
+:- use_module(library(proloop/native),
+              [ mailbox_native/1,
+                mailbox_request_native/2,
+                mailbox_serve_native/3,
+                mailbox_served_native/2
+              ]).
 
 :- initialization(main, main).
 
@@ -66,20 +76,29 @@ per_op(Goal, Count, Microseconds) :-
 		 *        MESSAGE COSTS         *
 		 *******************************/
 
+%   PAR_II and the round trips it is compared with are measured in
+%   turns, one run of each after the other, and each figure is the best
+%   of its turns: how fast threads wake each other changes from one
+%   second to the next on a shared machine, and a ratio of figures from
+%   different moments would measure that.
+
 message_costs(Rows) :-
     N = 2000,
     per_op(forall(between(1, N, _), bench_1 :: echo(a, _)), N, Seq),
     per_op(forall(between(1, N, _), bench_1 :& echo(a, _)), N, ParI),
-    per_op(forall(between(1, N, _), ( bench_1 :<<: echo(a, _), sync )), N, ParII),
     per_op(par_iii_round(N), N, ParIII),
-    round_trip(bare, N, Raw),
-    round_trip(claimed, N, Claimed),
+    maplist(start_echo, [bare, claimed, list], Echoes),
+    maplist(pings(N), Echoes, Pings),
+    turns(7, [forall(between(1, N, _), ( bench_1 :<<: echo(a, _), sync ))|Pings], Seconds),
+    maplist(stop_echo, Echoes),
+    maplist(per_message(N), Seconds, [ParII, Raw, Claimed, List]),
     Rows = [ row('SEQ  O :: M', Seq),
              row('PAR_I  O :& M', ParI),
              row('PAR_II  O :<<: M, sync', ParII),
              row('PAR_III  O :<< M (until all ran)', ParIII),
              row('bare queue round trip to a thread', Raw),
-             row('the same, with a claimed record', Claimed)
+             row('the same, with a claimed record', Claimed),
+             row('the same, with a checked, claimed method', List)
            ].
 
 %   PAR_III answers nothing: the run ends when a last message, sent after
@@ -93,43 +112,85 @@ par_iii_round(N) :-
 method(thread_signal_back(Thread)) :-
     thread_send_message(Thread, par_iii_done).
 
-%   round_trip(+Kind, +N, -Microseconds): a message to a persistent
-%   thread and its answer, through bare message queues.  Kind `claimed`
-%   adds what a mailbox needs so that the sender can take a list back
-%   that the thread has not taken yet: a record of the message, asserted
-%   before it is sent and claimed, retracted, by the thread.
+%   turns(+Turns, :Goals, -Seconds): Seconds are the best wall times of
+%   Goals, run one after the other Turns times.
+turns(Turns, Goals, Seconds) :-
+    findall(I-Time,
+            ( between(1, Turns, _),
+              nth1(I, Goals, Goal),
+              best_time(Goal, 1, Time) ),
+            Timed),
+    length(Goals, Count),
+    findall(Best,
+            ( between(1, Count, I),
+              aggregate_all(min(Time), member(I-Time, Timed), Best) ),
+            Seconds).
+
+per_message(N, Seconds, Microseconds) :-
+    Microseconds is Seconds * 1.0e6 / N.
+
+%   A round trip of Kind: a message to a persistent thread and its
+%   answer, through bare message queues.  Kind `claimed` adds what a
+%   mailbox needs so that the sender can take a list back that the
+%   thread has not taken yet: a record of the message, asserted before it
+%   is sent and claimed, retracted, by the thread.  Kind `list` carries
+%   the message echo(a, X) to bench_1 as PAR_II does, with none of its
+%   bookkeeping: the sender checks the send, queues a request in a
+%   mailbox table and sends the list; the thread claims the request, runs
+%   the method and answers with the instantiated list, which the sender
+%   unifies.
 
 :- dynamic claimable/1.
 
-round_trip(Kind, N, Microseconds) :-
+start_echo(Kind, echo(Kind, Queue, Mailbox, Thread)) :-
     message_queue_create(Queue),
-    thread_self(Me),
-    thread_create(echo_loop(Kind, Queue), Thread, []),
-    per_op(forall(between(1, N, I), ping(Kind, Queue, Me, I)), N, Microseconds),
+    mailbox_native(Mailbox),
+    thread_create(echo_loop(Kind, Queue, Mailbox), Thread, []).
+
+stop_echo(echo(_, Queue, _, Thread)) :-
     thread_send_message(Queue, stop),
     thread_join(Thread, _),
     message_queue_destroy(Queue).
 
-ping(bare, Queue, Me, I) :-
-    thread_send_message(Queue, ping(Me, I)),
-    thread_get_message(pong(I)).
-ping(claimed, Queue, Me, I) :-
-    assertz(claimable(I)),
-    thread_send_message(Queue, ping(Me, I)),
-    thread_get_message(pong(I)).
+pings(N, echo(Kind, Queue, Mailbox, _), forall(between(1, N, I), ping(Kind, Queue, Mailbox, Me, I))) :-
+    thread_self(Me).
 
-echo_loop(Kind, Queue) :-
+ping(bare, Queue, _, Me, I) :-
+    thread_send_message(Queue, ping(Me, I, none)),
+    thread_get_message(pong(I, _)).
+ping(claimed, Queue, _, Me, I) :-
+    assertz(claimable(I)),
+    thread_send_message(Queue, ping(Me, I, none)),
+    thread_get_message(pong(I, _)).
+ping(list, Queue, Mailbox, Me, _) :-
+    proloop_messages:checked_send(bench_1, echo(a, X), List),
+    mailbox_request_native(Mailbox, Id),
+    thread_send_message(Queue, ping(Me, Id, List)),
+    thread_get_message(pong(Id, true(List))),
+    X == a.
+
+echo_loop(Kind, Queue, Mailbox) :-
     thread_get_message(Queue, Message),
-    (   Message = ping(Client, I)
-    ->  claim(Kind, I),
-        thread_send_message(Client, pong(I)),
-        echo_loop(Kind, Queue)
+    (   Message = ping(Client, I, Job)
+    ->  claim(Kind, Mailbox, I, Job, Result),
+        thread_send_message(Client, pong(I, Result)),
+        echo_loop(Kind, Queue, Mailbox)
     ;   true
     ).
 
-claim(bare, _).
-claim(claimed, I) :-
+claim(bare, _, _, _, none).
+claim(claimed, _, I, _, none) :-
     retract(claimable(I)).
+claim(list, Mailbox, Id, List, Result) :-
+    mailbox_serve_native(Mailbox, Id, run),
+    (   catch(proloop_messages:deliver_all(List, bench_1), Error, true)
+    ->  (   var(Error)
+        ->  Result = true(List)
+        ;   Result = exception(Error)
+        )
+    ;   Result = failed
+    ),
+    mailbox_served_native(Mailbox, Id).
 
 		 /*******************************
 		 *            FAN-OUT           *
@@ -233,17 +294,22 @@ report(MessageRows, FanRows, CriticalRows, SpeedupRows) :-
     memberchk(row('PAR_II  O :<<: M, sync', ParII), MessageRows),
     memberchk(row('bare queue round trip to a thread', Raw), MessageRows),
     memberchk(row('the same, with a claimed record', Claimed), MessageRows),
+    memberchk(row('the same, with a checked, claimed method', List), MessageRows),
     memberchk(fan(4, Four), FanRows),
     RoundTripRatio is ParII / Raw,
-    ClaimedRatio is ParII / Claimed,
-    FloorRatio is Claimed / Raw,
+    ClaimedRatio is Claimed / Raw,
+    FloorRatio is List / Raw,
+    OverFloor is ParII / List,
     FanRatio is Four / One,
     verdict(RoundTripRatio =< 1.5, RoundTripOk),
     verdict(FanRatio =< 4, FanOk),
     format("target: PAR_II post + sync / bare queue round trip <= 1.5x: ~2fx (~w)~n",
            [RoundTripRatio, RoundTripOk]),
-    format("    (a claimed record alone makes the round trip ~2fx the bare one; PAR_II is ~2fx that)~n",
-           [FloorRatio, ClaimedRatio]),
+    format("    floor: what every PAR_II list needs (checks, claim, method, result back) is ~2fx~n",
+           [FloorRatio]),
+    format("    the bare round trip, a claimed record alone ~2fx; PAR_II is ~2fx that floor,~n",
+           [ClaimedRatio, OverFloor]),
+    format("    the rest its bookkeeping: outstanding lists, templates, activations, waits~n"),
     format("target: fan-out to 4 objects <= 4x one: ~2fx (~w)~n", [FanRatio, FanOk]).
 
 verdict(Goal, met) :- call(Goal), !.

@@ -186,6 +186,72 @@ test(interrupted_sync_keeps_lists, [true(X-Y == first-second)]) :-
                   sync(10) )),
     interrupted_target :: destroy.
 
+%   The answer of one receiver comes while the sync waits for another
+%   that runs a list, which nobody can take back: the interrupted sync
+%   keeps the answer it had, and the next one settles both lists.
+test(interrupted_wait_keeps_answers, [true(X-Y == first-second)]) :-
+    fresh_worker(waited_target),
+    with_queues([Q],
+                ( waited_target :<<: [wait_then_log(Q, 0), echo(second, Y)],
+                  cw_1 :<<: echo(first, X),
+                  catch(call_with_time_limit(0.1, sync), time_limit_exceeded, true),
+                  thread_send_message(Q, go),
+                  sync(10) )),
+    waited_target :: destroy.
+
+%   Lists posted while their receiver is destroyed: each post is refused
+%   or its list runs and is answered (a message to a destroyed object
+%   raises), so no sync waits for ever, and the mailbox thread ends.
+test(posts_meeting_destruction_are_answered) :-
+    thread_count(Before),
+    forall(between(1, 30, _), posts_meeting_destruction),
+    eventually(thread_count_at_most(Before), 10).
+
+posts_meeting_destruction :-
+    fresh_worker(doomed_target),
+    thread_create(post_until_gone(doomed_target, 0), Poster, []),
+    doomed_target :: destroy,
+    call_with_time_limit(10, thread_join(Poster, Status)),
+    assertion(Status == true).
+
+post_until_gone(Name, N) :-
+    (   N < 200,
+        catch(Name :<<: echo(N, _), error(existence_error(object, Name), _), fail)
+    ->  catch(sync(10), error(existence_error(_, _), _), true),
+        N1 is N + 1,
+        post_until_gone(Name, N1)
+    ;   true
+    ).
+
+%   A cyclic term crosses to the mailbox thread and back, and is kept
+%   by its sender while the list is outstanding.
+test(cyclic_terms_posted, [true(Y == X)]) :-
+    X = f(X),
+    cw_1 :<<: echo(X, Y),
+    sync.
+
+%   The tables of the mailboxes take only their own handles and request
+%   numbers.
+test(mailbox_table_arguments_checked) :-
+    catch(proloop_native:mailbox_request_native(not_a_mailbox, _), E1, true),
+    assertion(E1 = error(type_error(mailbox, not_a_mailbox), _)),
+    proloop_native:mailbox_native(Mailbox),
+    catch(proloop_native:mailbox_serve_native(Mailbox, -1, _), E2, true),
+    assertion(E2 = error(domain_error(mailbox_request, -1), _)),
+    catch(proloop_native:mailbox_take_native(Mailbox, _, _), E3, true),
+    assertion(E3 = error(instantiation_error, _)).
+
+%   A closed table takes no more requests, and is drained once the ones
+%   it took have ended.
+test(closed_mailbox_table_drains) :-
+    proloop_native:mailbox_native(Mailbox),
+    proloop_native:mailbox_request_native(Mailbox, Id),
+    proloop_native:mailbox_close_native(Mailbox),
+    assertion(\+ proloop_native:mailbox_request_native(Mailbox, _)),
+    assertion(\+ proloop_native:mailbox_drained_native(Mailbox)),
+    assertion(proloop_native:mailbox_take_native(Mailbox, Id, run)),
+    assertion(proloop_native:mailbox_drained_native(Mailbox)).
+
 test(post_through_helper_is_synced, [fail]) :-
     cw_1 :& post_via_helper(cw_2).
 

@@ -407,8 +407,8 @@ test(port_mailbox_goes_with_instance, [true(Left == [])]) :-
     with_line(2, _,
               ( with_instance(tp_mailbox, 2,
                               ( tp_mailbox :: reset(par_ii),
-                                assertion(proloop_mailbox:mailbox_(port(tp_mailbox), _, _)) )),
-                findall(Q, proloop_mailbox:mailbox_(port(tp_mailbox), Q, _), Left) )).
+                                assertion(proloop_mailbox:mailbox_(port(tp_mailbox), _, _, _)) )),
+                findall(Q, proloop_mailbox:mailbox_(port(tp_mailbox), Q, _, _), Left) )).
 
 test(object_device_must_be_named, [error(type_error(atom, 42), _)]) :-
     connect_port(4, object(42)).

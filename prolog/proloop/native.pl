@@ -27,6 +27,16 @@
             cell_svg_native/3,           % +Cell, +Kind, -Text
             cell_arm_state_native/3,     % +Cell, +Arm, -State
             cell_arm_model_native/3,     % +Cell, +Arm, -Model
+            mailbox_native/1,            % -Mailbox
+            mailbox_request_native/2,    % +Mailbox, ?Id
+            mailbox_close_native/1,      % +Mailbox
+            mailbox_drained_native/1,    % +Mailbox
+            mailbox_serve_native/3,      % +Mailbox, +Id, -Outcome
+            mailbox_take_native/3,       % +Mailbox, +Id, -Outcome
+            mailbox_served_native/2,     % +Mailbox, +Id
+            mailbox_request_state_native/3, % +Mailbox, +Id, -State
+            mailbox_blocked_native/2,    % +Mailbox, +Id
+            mailbox_withdraw_native/1,   % -Number
             network_defaults_native/1,   % -Defaults
             network_open_native/8,       % +Topology, +Rate, +Startup, +Hop, +Packet, +Switch, +Log, -Net
             network_close_native/1,      % +Net
@@ -221,6 +231,35 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %
 %   The model of Arm as rvm1_model_native/1 gives it, with the geometry
 %   and joint speeds of the arm's URDF; wrapped by cell_arm_model/3.
+
+%!  mailbox_native(-Mailbox) is det.
+%!  mailbox_request_native(+Mailbox, ?Id) is semidet.
+%!  mailbox_serve_native(+Mailbox, +Id, -Outcome) is semidet.
+%!  mailbox_take_native(+Mailbox, +Id, -Outcome) is semidet.
+%!  mailbox_served_native(+Mailbox, +Id) is det.
+%
+%   The table of the requests of a PAR_II mailbox, and a request Id
+%   queued there: a new one, or one taken back and given back.  The
+%   mailbox thread (serve) or the sender (take) claims a queued request,
+%   Outcome `run` or `withdrawn(N)`; whoever comes second fails.  The
+%   mailbox thread runs a request from its claim until it has served it.
+%   Wrapped by library(proloop/mailbox).
+
+%!  mailbox_close_native(+Mailbox) is det.
+%!  mailbox_drained_native(+Mailbox) is semidet.
+%
+%   A closed mailbox takes no more requests (mailbox_request_native/2
+%   fails); it is drained once every request it took has ended.
+
+%!  mailbox_request_state_native(+Mailbox, +Id, -State) is semidet.
+%!  mailbox_blocked_native(+Mailbox, +Id) is semidet.
+%!  mailbox_withdraw_native(-Number) is det.
+%
+%   State is `queued` or `running` until request Id has ended; Id is
+%   blocked while it is queued and the mailbox thread runs another
+%   request.  mailbox_withdraw_native/1 withdraws every request queued
+%   in any mailbox, the Number-th withdrawal: a later claim of one has
+%   Outcome `withdrawn(Number)`.
 
 %!  network_defaults_native(-Defaults) is det.
 %

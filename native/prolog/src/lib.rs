@@ -10,6 +10,7 @@ mod cell;
 mod cell_terms;
 mod ivars;
 mod kinematics;
+mod mailbox;
 mod net;
 mod network;
 mod rvm1;
@@ -20,6 +21,7 @@ mod terms;
 #[no_mangle]
 pub extern "C" fn install() {
     kinematics::register();
+    mailbox::register();
     rvm1::register();
     cell::register();
     network::register();
