@@ -395,9 +395,9 @@ test(pick_holds_the_clock_while_it_computes) :-
     pick_duration(tc_pondering_arm, Pondering),
     assertion(abs(Plain - Pondering) < 0.015).
 
-%   Two robots, each in its own thread, computing between their motions:
-%   the cell's timeline is the same whether or not two more threads keep
-%   the processors busy, because a robot that computes holds the clock.
+%   Two robots, each in its own thread driving the cell, computing between
+%   their motions: the cell's timeline is the same whether or not two more
+%   threads keep the processors busy.
 test(timeline_does_not_depend_on_load) :-
     two_robot_timeline(Quiet),
     setup_call_cleanup(start_burners(2, Burners),
@@ -408,18 +408,29 @@ test(timeline_does_not_depend_on_load) :-
 :- end_tests(rv_m1).
 
 two_robot_timeline(Events) :-
+    thread_self(Main),
     with_cell(Cell, [rv_m1-tc_left-1, rv_m1-tc_right-2],
-              ( thread_create(moves(tc_left, [point(200, 200, 200), point(150, 250, 250),
-                                              point(250, 150, 200)]), Left, []),
-                thread_create(moves(tc_right, [point(450, -150, 200), point(430, -100, 220),
-                                               point(480, -200, 200)]), Right, []),
+              ( thread_create(moves(Cell, Main, tc_left, [point(200, 200, 200), point(150, 250, 250),
+                                                          point(250, 150, 200)]), Left, []),
+                thread_create(moves(Cell, Main, tc_right, [point(450, -150, 200), point(430, -100, 220),
+                                                           point(480, -200, 200)]), Right, []),
+                thread_get_message(attached(_)),
+                thread_get_message(attached(_)),
+                thread_send_message(Left, go),
+                thread_send_message(Right, go),
                 thread_join(Left, LeftStatus),
                 thread_join(Right, RightStatus),
                 assertion(LeftStatus-RightStatus == true-true),
                 cell_events(Cell, Events0),
                 msort(Events0, Events) )).
 
-moves(Robot, Points) :-
+%   Each robot's thread drives the cell from before its first command to
+%   its end, and starts only when both do: however late the machine runs
+%   a thread, no motion of the other passes simulated time meanwhile.
+moves(Cell, Main, Robot, Points) :-
+    cell_attach(Cell),
+    thread_send_message(Main, attached(Robot)),
+    thread_get_message(go),
     Robot :: speed(9),
     forall(member(Point, Points),
            ( compute,
