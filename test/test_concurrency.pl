@@ -201,7 +201,9 @@ test(interrupted_wait_keeps_answers, [true(X-Y == first-second)]) :-
 
 %   Lists posted while their receiver is destroyed: each post is refused
 %   or its list runs and is answered (a message to a destroyed object
-%   raises), so no sync waits for ever, and the mailbox thread ends.
+%   raises), so no sync waits for ever, and the mailbox thread ends.  The
+%   destruction comes after the poster's first list was answered, while it
+%   goes on posting.
 test(posts_meeting_destruction_are_answered) :-
     thread_count(Before),
     forall(between(1, 30, _), posts_meeting_destruction),
@@ -209,17 +211,28 @@ test(posts_meeting_destruction_are_answered) :-
 
 posts_meeting_destruction :-
     fresh_worker(doomed_target),
-    thread_create(post_until_gone(doomed_target, 0), Poster, []),
+    thread_self(Main),
+    thread_create(post_until_gone(doomed_target, Main, 0), Poster, []),
+    thread_get_message(posting(Poster, First)),
+    assertion(First == accepted),
     doomed_target :: destroy,
     call_with_time_limit(10, thread_join(Poster, Status)),
     assertion(Status == true).
 
-post_until_gone(Name, N) :-
+post_until_gone(Name, Main, N) :-
     (   N < 200,
         catch(Name :<<: echo(N, _), error(existence_error(object, Name), _), fail)
     ->  catch(sync(10), error(existence_error(_, _), _), true),
+        (   N == 0
+        ->  thread_self(Me),
+            thread_send_message(Main, posting(Me, accepted))
+        ;   true
+        ),
         N1 is N + 1,
-        post_until_gone(Name, N1)
+        post_until_gone(Name, Main, N1)
+    ;   N == 0
+    ->  thread_self(Me),
+        thread_send_message(Main, posting(Me, refused))
     ;   true
     ).
 
@@ -579,6 +592,25 @@ test(queued_lists_withdrawn, [true(E-Log == proloop_stopped-[]), cleanup(reset_e
                   reset_emergency_stop )),
     stop_target :: get_val(log, Log),
     stop_target :: destroy.
+
+%   A withdrawal of the queued lists right after each post, as an
+%   emergency stop makes one: no list runs to its end, claimed by its
+%   mailbox thread before the withdrawal or after, and withdrawals for one
+%   reason keep one record of it.
+:- dynamic finished_list/1.
+
+test(list_posted_before_a_withdrawal_never_finishes,
+     [ setup(fresh_worker(withdrawn_target)),
+       cleanup(( withdrawn_target :: destroy, retractall(finished_list(_)) )),
+       true(Finished-Records == []-1)
+     ]) :-
+    forall(between(1, 100, N),
+           ( proloop_mailbox:post(withdrawn_target, _, (sleep(0.01), assertz(finished_list(N)))),
+             proloop_mailbox:cancel_all_mailboxes(test_withdrawal),
+             catch(sync(5), test_withdrawal, true)
+           )),
+    findall(N, finished_list(N), Finished),
+    aggregate_all(count, proloop_mailbox:withdrawal_(_, test_withdrawal), Records).
 
 :- end_tests(emergency_stop).
 

@@ -73,6 +73,7 @@ iso_key(type_error(D, _), type_error(K)) :- name_key(D, K).
 iso_key(existence_error(D, _), existence_error(K)) :- name_key(D, K).
 iso_key(permission_error(A, D, _), permission_error(A, K)) :- atom(A), name_key(D, K).
 iso_key(resource_error(D), resource_error(K)) :- name_key(D, K).
+iso_key(representation_error(D), representation_error(K)) :- name_key(D, K).
 iso_key(syntax_error(D), syntax_error(K)) :- compound(D), name_key(D, K).
 
 name_key(Name, Key) :-

@@ -259,7 +259,7 @@ test(failed_set_val_keeps_old_value,
 test(cyclic_value_refused,
      [ setup(cr_arm :: create(to_cyclic_error, none)),
        cleanup(to_cyclic_error :: destroy),
-       error(representation_error(cyclic_term), _)
+       error(representation_error(cyclic_term), object(to_cyclic_error, instance(cr_arm), set_val(pos_nr1, _)))
      ]) :-
     X = f(X),
     to_cyclic_error :: set_val(pos_nr1, X).
@@ -276,6 +276,18 @@ test(values_of_every_kind,
     A = bound_after_the_write,
     memberchk(g(B, _, _), Read),
     ( var(B) -> Unbound = true ; Unbound = false ).
+test(failed_teardown_frees_the_name,
+     [ setup(assertz((proloop_objects:receiver_released(to_failing) :- throw(teardown_failed)))),
+       cleanup(retractall(proloop_objects:receiver_released(to_failing))),
+       true(P-Port == 10-none)
+     ]) :-
+    cr_arm :: create(to_failing, 2),
+    catch(to_failing :: destroy, teardown_failed, true),
+    retractall(proloop_objects:receiver_released(to_failing)),
+    cr_arm :: create(to_failing, none),
+    to_failing :: get_val(pos_nr1, P),
+    instance_port(to_failing, Port),
+    to_failing :: destroy.
 test(destroyed_instance_keeps_no_value,
      [ cleanup(catch(to_again :: destroy, _, true)),
        true(P == 10)

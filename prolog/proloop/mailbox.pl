@@ -26,7 +26,8 @@
                 mailbox_served_native/2,
                 mailbox_request_state_native/3,
                 mailbox_blocked_native/2,
-                mailbox_withdraw_native/1
+                mailbox_withdraw_native/1,
+                mailbox_withdrawals_native/1
               ]).
 
 /** <module> Mailboxes: PAR_II delivery and sync
@@ -123,7 +124,9 @@ or scans.
 %   - awaiting_(Sender, Id, Mailbox, Receiver, Thread): Sender waits in
 %     sync for request Id, and the lists it posted before to Receiver.
 %   - withdrawal_(Number, Reason): the Number-th withdrawal of the queued
-%     lists (cancel_all_mailboxes/1) answers them with exception(Reason).
+%     lists (cancel_all_mailboxes/1), and those after it up to the next
+%     such fact, answer them with exception(Reason): a fact is added only
+%     when the reason changes.
 
 :- dynamic
     mailbox_/4,
@@ -274,7 +277,7 @@ open_mailbox(Receiver, Queue, Thread, Mailbox) :-
 %   answered, so that a sender that has its answer finds the thread idle.
 %   Once the message `close` has come (after the table was closed), the
 %   thread ends as soon as every request the table took has ended.  A
-%   cancellation (cancel_all_mailboxes/1) raises only inside run_list/2,
+%   cancellation (cancel_all_mailboxes/1) raises only inside run_list/3,
 %   never in the loop itself.
 
 serve(Queue, Mailbox, State) :-
@@ -293,9 +296,10 @@ serve(Queue, Mailbox, State) :-
     ).
 
 serve_request(Mailbox, Id, ReplyTo, Job) :-
+    mailbox_withdrawals_native(Withdrawals),
     (   mailbox_serve_native(Mailbox, Id, Outcome)
     ->  (   Outcome == run
-        ->  run_list(Job, Result),
+        ->  run_list(Job, Withdrawals, Result),
             mailbox_served_native(Mailbox, Id)
         ;   withdrawn_result(Outcome, Result)
         ),
@@ -306,10 +310,21 @@ serve_request(Mailbox, Id, ReplyTo, Job) :-
 % The reason of a withdrawal is recorded under the lock that makes it, so
 % a list claimed as withdrawn finds it there.
 withdrawn_result(withdrawn(Number), exception(Reason)) :-
-    with_mutex(proloop_mailbox, withdrawal_(Number, Reason)).
+    with_mutex(proloop_mailbox, withdrawal_reason(Number, Reason)).
 
-run_list(Template-Goal, Result) :-
-    job_result(list, Goal, Template, Result).
+% Reasons are recorded when they change: the reason of withdrawal Number
+% is that of the last record at or before it.
+withdrawal_reason(Number, Reason) :-
+    findall(Reason0, ( withdrawal_(At, Reason0), At =< Number ), Reasons),
+    last(Reasons, Reason).
+
+%   run_list(+Job, +Withdrawals, -Result): Withdrawals is the count of
+%   withdrawals before the list was claimed.  One made between the claim
+%   and the moment the list can be cancelled (job_outcome/6) did not
+%   withdraw it and its signal found nothing to cancel: the list answers
+%   as withdrawn by it.
+run_list(Template-Goal, Withdrawals, Result) :-
+    job_result(list(Withdrawals), Goal, Template, Result).
 
 %   A sender that has gone cannot be answered; a problem it would have
 %   been told about is printed instead, never dropped.
@@ -334,9 +349,9 @@ activation_result(Goal, Template, Result) :-
     job_result(activation, Goal, Template, Result).
 
 %   job_result(+Kind, :Goal, ?Template, -Result) runs Goal as an
-%   activation, a job of Kind `activation` or a mailbox's `list`.  An
-%   exception leaves the activation by backtracking, which gives the
-%   caller's start back.
+%   activation, a job of Kind `activation` or a mailbox's
+%   list(Withdrawals).  An exception leaves the activation by
+%   backtracking, which gives the caller's start back.
 
 job_result(Kind, Goal, Template, Result) :-
     counter('$proloop_start', Outer),
@@ -351,8 +366,15 @@ job_result(Kind, Goal, Template, Result) :-
 % A list can be cancelled while it runs, its own sync included.
 job_outcome(activation, Goal, Start, Outer, Template, Result) :-
     activation_outcome(Goal, Start, Outer, Template, Result).
-job_outcome(list, Goal, Start, Outer, Template, Result) :-
+job_outcome(list(Withdrawals), Goal, Start, Outer, Template, Result) :-
     nb_linkval('$proloop_in_list', true),
+    mailbox_withdrawals_native(Now),
+    (   Now > Withdrawals
+    ->  Missed is Withdrawals + 1,
+        with_mutex(proloop_mailbox, withdrawal_reason(Missed, Reason)),
+        throw(Reason)
+    ;   true
+    ),
     activation_outcome(Goal, Start, Outer, Template, Result),
     nb_linkval('$proloop_in_list', false).
 
@@ -906,11 +928,25 @@ close_open_mailboxes([Receiver|Receivers]) :-
 %   same way.
 
 cancel_all_mailboxes(Reason) :-
-    with_mutex(proloop_mailbox,
-               ( mailbox_withdraw_native(Number),
-                 assertz(withdrawal_(Number, Reason)) )),
+    must_be(nonvar, Reason),
+    must_be(acyclic, Reason),
+    with_mutex(proloop_mailbox, withdraw_all(Reason)),
     forall(mailbox_(_, _, Thread, _),
            catch(thread_signal(Thread, cancel_running(Reason)), _, true)).
+
+% The reason is recorded before the withdrawal that claims read, and only
+% when it differs from the last one: a stop costs no fact when its reason
+% is that of the stop before.
+withdraw_all(Reason) :-
+    (   findall(Last, withdrawal_(_, Last), Reasons),
+        last(Reasons, Previous),
+        Previous =@= Reason
+    ->  true
+    ;   mailbox_withdrawals_native(Count),
+        Number is Count + 1,
+        assertz(withdrawal_(Number, Reason))
+    ),
+    mailbox_withdraw_native(_).
 
 cancel_running(Reason) :-
     (   nb_current('$proloop_in_list', true)

@@ -37,6 +37,7 @@
             mailbox_request_state_native/3, % +Mailbox, +Id, -State
             mailbox_blocked_native/2,    % +Mailbox, +Id
             mailbox_withdraw_native/1,   % -Number
+            mailbox_withdrawals_native/1, % -Count
             network_defaults_native/1,   % -Defaults
             network_open_native/8,       % +Topology, +Rate, +Startup, +Hop, +Packet, +Switch, +Log, -Net
             network_close_native/1,      % +Net
@@ -254,12 +255,14 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 %!  mailbox_request_state_native(+Mailbox, +Id, -State) is semidet.
 %!  mailbox_blocked_native(+Mailbox, +Id) is semidet.
 %!  mailbox_withdraw_native(-Number) is det.
+%!  mailbox_withdrawals_native(-Count) is det.
 %
 %   State is `queued` or `running` until request Id has ended; Id is
 %   blocked while it is queued and the mailbox thread runs another
 %   request.  mailbox_withdraw_native/1 withdraws every request queued
 %   in any mailbox, the Number-th withdrawal: a later claim of one has
-%   Outcome `withdrawn(Number)`.
+%   Outcome `withdrawn(Number)`.  Count is the number of withdrawals
+%   made so far.
 
 %!  network_defaults_native(-Defaults) is det.
 %
@@ -382,9 +385,9 @@ wrapped by the modules that use them, such as library(proloop/kinematics).
 
 %!  ivar_set_native(+Instance, +Name, +Value) is semidet.
 %
-%   Makes a copy of Value the value of Name; fails when Instance has no
-%   store or its store no variable Name.  A cyclic Value is a
-%   representation_error(cyclic_term) and changes nothing.
+%   Makes a copy of Value the value of Name; fails, changing nothing,
+%   when Instance has no store, its store no variable Name, or Value is
+%   cyclic.
 
 %!  ivar_values_native(+Instance, -Pairs) is semidet.
 %

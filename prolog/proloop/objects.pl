@@ -152,6 +152,14 @@ instance_port(Instance, Port) :-
 'object::set_val'(Var, Value, Self) :-
     (   ivar_set_native(Self, Var, Value)
     ->  true
+    ;   refused_value(Self, Var, Value)
+    ).
+
+% The context leaves out a cyclic value, which a message could not print.
+refused_value(Self, Var, Value) :-
+    (   atom(Var),
+        \+ acyclic_term(Value)
+    ->  receiver_error(representation_error(cyclic_term), Self, set_val(Var, _))
     ;   no_instance_variable(Self, Var, set_val(Var, Value))
     ).
 
@@ -190,21 +198,23 @@ set_up_instance(Class, Name, Port) :-
     ->  true
     ;   existence_error(class, Class)
     ),
+    ivar_store_native(Name, Vars),
     (   Port == none
     ->  true
     ;   assertz(instance_on_port(Name, Port))
-    ),
-    ivar_store_native(Name, Vars).
+    ).
 
 destroy_instance(Name) :-
     unregister_name(Name, tear_down_instance(Name)).
 
+% The variables go even when releasing the receiver raises, so that the
+% name can be used again.
 tear_down_instance(Name) :-
-    release_receiver(Name),
-    forget_variables(Name).
+    call_cleanup(release_receiver(Name), forget_variables(Name)).
 
-% A write either reaches the store before it goes or finds no store: no
-% write leaves a value behind for a later object of the same name.
+% A write reaches the store before it goes or finds no store.  A method
+% of the destroyed object that still runs when another object has taken
+% the name writes to that object, as any message to the name would.
 forget_variables(Name) :-
     ivar_close_native(Name),
     (   instance_on_port(Name, _)

@@ -114,6 +114,9 @@ def test_ctrl_c_stops_the_arm_where_it_is():
     import _thread
 
     with proloop.Cell(mode="realtime", factor=1) as cell:
+        # The slowest speed makes the motion last many seconds, so that the
+        # interrupt comes while it runs even on a machine that stalls.
+        assert cell.command("arm1", "SP 0") == ""
         timer = threading.Timer(0.2, _thread.interrupt_main)
         timer.start()
         with pytest.raises(KeyboardInterrupt):

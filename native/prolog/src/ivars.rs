@@ -39,20 +39,24 @@ enum Stored {
 unsafe impl Send for Stored {}
 
 impl Stored {
-    /// The value of `term`; `None` for a cyclic term, which no instance
-    /// variable holds.
-    unsafe fn from_term(term: term_t) -> Option<Stored> {
+    /// The value of `term`. No instance variable holds a cyclic term.
+    unsafe fn from_term(term: term_t) -> Result<Stored, Refusal> {
         let mut atom: atom_t = 0;
         let mut integer: i64 = 0;
         if fli::PL_get_atom(term, &mut atom) != 0 {
             fli::PL_register_atom(atom);
-            Some(Stored::Atom(atom))
+            Ok(Stored::Atom(atom))
         } else if fli::PL_is_integer(term) != 0 && fli::PL_get_int64(term, &mut integer) != 0 {
-            Some(Stored::Integer(integer))
-        } else if fli::PL_is_acyclic(term) != 0 {
-            Some(Stored::Term(fli::PL_record(term)))
+            Ok(Stored::Integer(integer))
+        } else if fli::PL_is_acyclic(term) == 0 {
+            Err(Refusal::Cyclic)
         } else {
-            None
+            let record = fli::PL_record(term);
+            if record.is_null() {
+                Err(Refusal::NoMemory)
+            } else {
+                Ok(Stored::Term(record))
+            }
         }
     }
 
@@ -133,6 +137,8 @@ static EQUALS: KnownFunctor = KnownFunctor::new("=", 2);
 enum Refusal {
     Fault(Fault),
     Cyclic,
+    /// No memory for the copy of a value.
+    NoMemory,
     /// An instance name that is not an atom.
     NotName(term_t),
     /// The instance of that name has a store already.
@@ -152,6 +158,8 @@ unsafe fn raise_refusal(refusal: Refusal) -> bool {
         Refusal::Fault(fault) => raise(&context, fault),
         // As assert/1 has it.
         Refusal::Cyclic => term! {context: error(representation_error(cyclic_term), _)}
+            .and_then(|error| context.raise_exception(&error)),
+        Refusal::NoMemory => term! {context: error(resource_error(memory), _)}
             .and_then(|error| context.raise_exception(&error)),
         Refusal::NotName(culprit) => {
             let culprit = context.wrap_term_ref(culprit);
@@ -207,7 +215,7 @@ unsafe fn read_variables(instance: atom_t, list: term_t) -> Result<Variables, Re
         let Some(name) = read_atom(name_term) else {
             return Err(malformed.into());
         };
-        let value = Stored::from_term(default).ok_or(Refusal::Cyclic)?;
+        let value = Stored::from_term(default)?;
         variables.push(name, value);
     }
     if fli::PL_get_nil(rest) == 0 {
@@ -254,13 +262,18 @@ unsafe fn ivar_get(arguments: term_t) -> Result<bool, Refusal> {
 }
 
 /// ivar_set_native(+Instance, +Name, +Value): fails when the instance has
-/// no store or its store no variable Name.
+/// no store, its store no variable Name, or Value is cyclic; the caller
+/// tells which, and says so with the receiver in the error's context.
 unsafe fn ivar_set(arguments: term_t) -> Result<bool, Refusal> {
     let (instance_term, name_term, value_term) = (arguments, arguments + 1, arguments + 2);
     let (Some(instance), Some(name)) = (read_atom(instance_term), read_atom(name_term)) else {
         return Ok(false);
     };
-    let mut value = Stored::from_term(value_term).ok_or(Refusal::Cyclic)?;
+    let mut value = match Stored::from_term(value_term) {
+        Ok(value) => value,
+        Err(Refusal::Cyclic) => return Ok(false),
+        Err(refusal) => return Err(refusal),
+    };
     let kept = {
         let mut shard = STORES.lock(key(instance));
         match shard.get_mut(&key(instance)).and_then(|variables| variables.value(name)) {

@@ -178,8 +178,24 @@ fn read_mailbox<C: QueryableContextType>(context: &Context<C>, term: &Term) -> P
     }
 }
 
+/// A request id: a positive integer.
 fn read_request<C: QueryableContextType>(context: &Context<C>, term: &Term) -> PrologResult<u64> {
-    read_count(term.term_ptr(), "mailbox_request").or_else(|fault| raise(context, fault))
+    if term.is_var() {
+        return raise(context, Fault::Instantiation);
+    }
+    if unsafe { fli::PL_is_integer(term.term_ptr()) } == 0 {
+        return raise(context, Fault::NotInteger(term.term_ptr()));
+    }
+    match read_count(term.term_ptr(), "mailbox_request") {
+        Ok(id) if id > 0 => Ok(id),
+        _ => raise(
+            context,
+            Fault::Malformed {
+                domain: "mailbox_request",
+                culprit: term.term_ptr(),
+            },
+        ),
+    }
 }
 
 /// Claims request `id_term` of `mailbox_term` for `claimant`, unifying
@@ -301,6 +317,11 @@ predicates! {
         let number = WITHDRAWALS.fetch_add(1, Ordering::SeqCst) + 1;
         number_term.unify(number)
     }
+
+    /// mailbox_withdrawals_native(-Count): the withdrawals made so far.
+    semidet fn mailbox_withdrawals_native(_context, count_term) {
+        count_term.unify(WITHDRAWALS.load(Ordering::SeqCst))
+    }
 }
 
 pub fn register() {
@@ -314,6 +335,7 @@ pub fn register() {
     register_mailbox_request_state_native();
     register_mailbox_blocked_native();
     register_mailbox_withdraw_native();
+    register_mailbox_withdrawals_native();
 }
 
 #[cfg(test)]
