@@ -112,12 +112,23 @@ def test_a_long_command_releases_the_gil():
 
 def test_ctrl_c_stops_the_arm_where_it_is():
     import _thread
+    import signal
 
+    # A process that a shell starts in the background ignores SIGINT, and
+    # Python then has no handler for interrupt_main() to run.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        ctrl_c_during_a_motion(_thread.interrupt_main)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def ctrl_c_during_a_motion(interrupt_main):
     with proloop.Cell(mode="realtime", factor=1) as cell:
         # The slowest speed makes the motion last many seconds, so that the
         # interrupt comes while it runs even on a machine that stalls.
         assert cell.command("arm1", "SP 0") == ""
-        timer = threading.Timer(0.2, _thread.interrupt_main)
+        timer = threading.Timer(0.2, interrupt_main)
         timer.start()
         with pytest.raises(KeyboardInterrupt):
             cell.command("arm1", "MJ 140,0,0,0,0")
