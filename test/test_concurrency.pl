@@ -596,21 +596,26 @@ test(queued_lists_withdrawn, [true(E-Log == proloop_stopped-[]), cleanup(reset_e
 %   A withdrawal of the queued lists right after each post, as an
 %   emergency stop makes one: no list runs to its end, claimed by its
 %   mailbox thread before the withdrawal or after, and withdrawals for one
-%   reason keep one record of it.
+%   reason keep one record of it.  The posts come from a thread of their
+%   own, whose lists end with it.
 :- dynamic finished_list/1.
 
 test(list_posted_before_a_withdrawal_never_finishes,
      [ setup(fresh_worker(withdrawn_target)),
        cleanup(( withdrawn_target :: destroy, retractall(finished_list(_)) )),
-       true(Finished-Records == []-1)
+       true(Status-Finished-Records == true-[]-1)
      ]) :-
-    forall(between(1, 100, N),
+    thread_create(posts_withdrawn(100), Poster, []),
+    thread_join(Poster, Status),
+    findall(N, finished_list(N), Finished),
+    aggregate_all(count, proloop_mailbox:withdrawal_(_, test_withdrawal), Records).
+
+posts_withdrawn(Count) :-
+    forall(between(1, Count, N),
            ( proloop_mailbox:post(withdrawn_target, _, (sleep(0.01), assertz(finished_list(N)))),
              proloop_mailbox:cancel_all_mailboxes(test_withdrawal),
              catch(sync(5), test_withdrawal, true)
-           )),
-    findall(N, finished_list(N), Finished),
-    aggregate_all(count, proloop_mailbox:withdrawal_(_, test_withdrawal), Records).
+           )).
 
 :- end_tests(emergency_stop).
 

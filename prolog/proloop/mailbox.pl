@@ -351,14 +351,17 @@ activation_result(Goal, Template, Result) :-
 %   job_result(+Kind, :Goal, ?Template, -Result) runs Goal as an
 %   activation, a job of Kind `activation` or a mailbox's
 %   list(Withdrawals).  An exception leaves the activation by
-%   backtracking, which gives the caller's start back.
+%   backtracking, which gives the caller's start back.  The handler ends
+%   the list's cancellable time before a signal can run: a cancellation
+%   that comes while an earlier one is handled finds no list to cancel,
+%   instead of raising outside the job.
 
 job_result(Kind, Goal, Template, Result) :-
     counter('$proloop_start', Outer),
     counter('$proloop_next', Start),
     catch(job_outcome(Kind, Goal, Start, Outer, Template, Result0),
           Error,
-          ( nb_linkval('$proloop_in_list', false),
+          ( sig_atomic(nb_linkval('$proloop_in_list', false)),
             Result0 = exception(Error) )),
     settle_abandoned(Start, Outer),
     Result = Result0.
@@ -372,7 +375,7 @@ job_outcome(list(Withdrawals), Goal, Start, Outer, Template, Result) :-
     (   Now > Withdrawals
     ->  Missed is Withdrawals + 1,
         with_mutex(proloop_mailbox, withdrawal_reason(Missed, Reason)),
-        throw(Reason)
+        cancel_running(Reason)
     ;   true
     ),
     activation_outcome(Goal, Start, Outer, Template, Result),
@@ -948,9 +951,11 @@ withdraw_all(Reason) :-
     ),
     mailbox_withdraw_native(_).
 
+% A list is cancelled once: the raise ends its cancellable time.
 cancel_running(Reason) :-
     (   nb_current('$proloop_in_list', true)
-    ->  throw(Reason)
+    ->  nb_linkval('$proloop_in_list', false),
+        throw(Reason)
     ;   true
     ).
 
