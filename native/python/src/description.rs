@@ -23,12 +23,13 @@ use std::path::PathBuf;
 pub fn read(py: Python<'_>, given: &Bound<'_, PyAny>) -> PyResult<Description> {
     if given.is_instance_of::<PyString>() {
         let name: String = given.extract()?;
-        return shipped(&name).ok_or_else(|| {
-            PyValueError::new_err(format!(
+        return match shipped(&name) {
+            Some(built) => built.map_err(|refused| PyValueError::new_err(refused.to_string())),
+            None => Err(PyValueError::new_err(format!(
                 "no shipped cell is named {name:?}: the shipped cells are {}; give a file as a pathlib.Path",
                 SHIPPED.join(", ")
-            ))
-        });
+            ))),
+        };
     }
     if given.hasattr("__fspath__")? {
         let path: PathBuf = given.extract()?;

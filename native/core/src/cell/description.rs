@@ -438,6 +438,15 @@ impl Description {
 
     /// Adds `item` after the others if it is valid and its name is free in
     /// its name space.
+    /// The description of `items` in order, or the first refusal.
+    pub fn from_items(items: impl IntoIterator<Item = Item>) -> Result<Self, DescriptionError> {
+        let mut description = Description::new();
+        for item in items {
+            description.push(item)?;
+        }
+        Ok(description)
+    }
+
     pub fn push(&mut self, item: Item) -> Result<(), DescriptionError> {
         self.check(&item).map_err(|(kind, reason)| DescriptionError {
             index: self.items.len(),
@@ -551,12 +560,9 @@ pub(crate) mod build {
     }
 
     /// The description of `items`, each of which must be accepted.
+    #[cfg(test)]
     pub fn description(items: impl IntoIterator<Item = Item>) -> Description {
-        let mut description = Description::new();
-        for item in items {
-            description.push(item).unwrap();
-        }
-        description
+        Description::from_items(items).unwrap()
     }
 }
 

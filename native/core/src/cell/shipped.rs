@@ -1,14 +1,16 @@
 //! The cells that ship with PROLoop, by name: what a binding opens for
 //! `default` and `two_tables`. docs/cell.md describes them.
 
-use super::description::build::{arm, conveyor, description, fixture, place, reader, region, table, workpiece};
-use super::description::{Description, FixtureKind};
+use super::description::build::{arm, conveyor, fixture, place, reader, region, table, workpiece};
+use super::description::{Description, DescriptionError, FixtureKind};
 
 /// The names of the shipped cells.
 pub const SHIPPED: [&str; 2] = ["default", "two_tables"];
 
-/// The shipped cell of that name.
-pub fn shipped(name: &str) -> Option<Description> {
+/// The shipped cell of that name. Its items are fixed data, which a unit
+/// test opens; a refusal would be a defect of this file, reported rather
+/// than raised as a panic.
+pub fn shipped(name: &str) -> Option<Result<Description, DescriptionError>> {
     match name {
         "default" => Some(default()),
         "two_tables" => Some(two_tables()),
@@ -21,8 +23,8 @@ pub fn shipped(name: &str) -> Option<Description> {
 /// workpieces past the barcode reader to its end at arm1's side (place
 /// `pick`); arm1 also reaches the magazine with three workpieces and a
 /// table; arm2 reaches three bins.
-fn default() -> Description {
-    description([
+fn default() -> Result<Description, DescriptionError> {
+    Description::from_items([
         arm("arm1", [0.0, 0.0, 0.0], 0.0),
         arm("arm2", [700.0, 0.0, 0.0], 180.0),
         conveyor("conveyor", [-350.0, -300.0], [150.0, -300.0], 100.0),
@@ -53,8 +55,8 @@ fn default() -> Description {
 /// A cell for planning: arm1 at the origin and arm2 500 mm away facing
 /// it, with two tables between them that both arms reach, each a critical
 /// region, and the space between them a third. No workpieces.
-fn two_tables() -> Description {
-    description([
+fn two_tables() -> Result<Description, DescriptionError> {
+    Description::from_items([
         arm("arm1", [0.0, 0.0, 0.0], 0.0),
         arm("arm2", [500.0, 0.0, 0.0], 180.0),
         table("north_table", [195.0, 130.0, 0.0, 305.0, 240.0, 80.0]),
@@ -73,7 +75,7 @@ mod tests {
     #[test]
     fn every_shipped_cell_opens() {
         for name in SHIPPED {
-            let description = shipped(name).unwrap();
+            let description = shipped(name).unwrap().unwrap();
             assert!(Cell::open(description, &CellOptions::default()).is_ok(), "{name}");
         }
         assert!(shipped("nothing").is_none());
@@ -81,7 +83,7 @@ mod tests {
 
     #[test]
     fn the_default_cell_has_two_arms_and_three_workpieces() {
-        let description = shipped("default").unwrap();
+        let description = shipped("default").unwrap().unwrap();
         assert_eq!(description.arms().count(), 2);
         let barcodes: Vec<&str> = description.workpieces().map(|w| w.barcode.as_str()).collect();
         assert_eq!(barcodes, ["A", "B", "C"]);
